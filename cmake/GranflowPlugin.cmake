@@ -1,0 +1,30 @@
+# granflow_add_plugin(<name> <sources>...)
+#
+# Builds one granflow plugin: a shared module named granflow_<name>.so that
+# links the core library. In the granflow tree it lands in the build's plugin
+# folder and is installed beside the other plugins; out of tree (after
+# find_package(granflow)) it lands in the caller's build folder, which a scene
+# names under `plugins: paths:` or GRANFLOW_PLUGIN_PATH.
+#
+# Options: OUTPUT_DIRECTORY <dir> to put the module elsewhere (tests use it),
+#          NO_INSTALL to keep it out of `cmake --install`.
+function(granflow_add_plugin name)
+  cmake_parse_arguments(GFP "NO_INSTALL" "OUTPUT_DIRECTORY" "" ${ARGN})
+  set(target granflow_plugin_${name})
+  add_library(${target} MODULE ${GFP_UNPARSED_ARGUMENTS})
+  if(TARGET granflow_core)
+    target_link_libraries(${target} PRIVATE granflow_core)
+  else()
+    target_link_libraries(${target} PRIVATE granflow::core)
+  endif()
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME granflow_${name}
+                        CXX_VISIBILITY_PRESET hidden)
+  if(GFP_OUTPUT_DIRECTORY)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GFP_OUTPUT_DIRECTORY})
+  elseif(DEFINED GRANFLOW_PLUGIN_OUTPUT_DIR)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRANFLOW_PLUGIN_OUTPUT_DIR})
+  endif()
+  if(TARGET granflow_core AND NOT GFP_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/granflow/plugins)
+  endif()
+endfunction()

@@ -1,0 +1,52 @@
+// A component: one model (an integrator, a force, a contact law, a writer)
+// that the scheduler calls at the stages its type declared. Components act on
+// whole arrays: one call per stage, never one virtual call per particle.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "granflow/parameters.hpp"
+#include "granflow/stages.hpp"
+#include "granflow/state.hpp"
+
+namespace granflow {
+
+struct RunSettings {
+  double time_step = 0;
+  double start_time = 0;
+  double end_time = 0;
+  std::int64_t steps = 0;
+  std::uint64_t seed = 0;
+  std::filesystem::path output_dir;
+};
+
+// What a component sees when it is called.
+struct RunContext {
+  State& state;
+  const RunSettings& settings;
+  double time = 0;         // see stages.hpp for which time a stage sees
+  double dt = 0;           // the particle time step
+  std::int64_t step = 0;   // completed steps so far
+  std::mt19937_64& rng;    // the run's seeded generator
+  bool quiet = false;
+};
+
+// What a component's constructor sees: its validated parameters, its instance
+// name, and the parts of the scene that are fixed before the run starts.
+struct BuildContext {
+  std::string instance;  // the key in `components:`
+  std::string type;      // the registered component name
+  const SpeciesTable& species;
+  const RunSettings& settings;
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  // Called for each declared stage when the component is due (setup and finish once).
+  virtual void run(Stage stage, RunContext& ctx) = 0;
+};
+
+}  // namespace granflow

@@ -1,0 +1,60 @@
+// A Simulation owns the State and the Scheduler built from a resolved
+// scenario, and runs it from start to end time.
+#pragma once
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "granflow/scenario.hpp"
+#include "granflow/scheduler.hpp"
+
+namespace granflow {
+
+struct RunOptions {
+  bool quiet = false;
+  bool overwrite = false;                    // also settable in the scenario
+  std::filesystem::path output_override;     // replaces simulation.output
+};
+
+class Simulation {
+ public:
+  // Builds every component (their constructors may still reject values);
+  // touches no file.
+  Simulation(const Scenario& scenario, ResolvedScenario resolved, RunOptions options = {});
+  ~Simulation();
+
+  // Creates the output folder (refusing to clobber an earlier run unless
+  // overwrite is set), runs setup, all steps and finish, writes the timing
+  // table. Returns the output folder.
+  std::filesystem::path run();
+
+  State& state() { return state_; }
+  const RunSettings& settings() const { return settings_; }
+  const Scheduler& scheduler() const { return scheduler_; }
+  double time() const { return time_; }
+
+  // For tests: set up and advance a given number of steps without output folder.
+  void setup_only();
+  void advance(std::int64_t steps);
+
+ private:
+  void prepare_output_dir();
+  void clear_forces();
+  void initial_forces();
+  void step_once();
+  RunContext context();
+
+  std::string scenario_text_;
+  RunSettings settings_;
+  RunOptions options_;
+  bool overwrite_ = false;
+  SourceLocation output_location_;
+  State state_;
+  Scheduler scheduler_;
+  std::mt19937_64 rng_;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  bool set_up_ = false;
+};
+
+}  // namespace granflow

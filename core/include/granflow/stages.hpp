@@ -1,0 +1,55 @@
+// The stages of one time step, in the order the scheduler runs them.
+//
+//   setup             once, before the first step (insertion, allocation)
+//   -- then once at t0: pre_force, force, post_force, output (initial forces and snapshot)
+//   per step n (t_n -> t_{n+1}):
+//   initial_integrate first half of a split integrator (velocity Verlet: half kick, drift)
+//   pre_force         core clears forces and per-species accelerations; neighbour lists
+//   force             pair and body forces (contacts, drag, springs)
+//   post_force        force modifiers (rescaling, constraints)
+//   integrate         the integrator's main pass (symplectic Euler: kick and drift)
+//   -- the clock advances to t_{n+1} here --
+//   gas_step          the gas solver, typically every N particle steps
+//   post_step         boundary motion bookkeeping, watchdogs, analysis
+//   output            writers
+//   finish            once, after the last step
+//
+// A component's rate `every: N` means: stages before the clock advances run
+// when the step index n is a multiple of N; stages after it run when the
+// number of completed steps n+1 is a multiple of N.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace granflow {
+
+enum class Stage : std::uint8_t {
+  setup,
+  initial_integrate,
+  pre_force,
+  force,
+  post_force,
+  integrate,
+  gas_step,
+  post_step,
+  output,
+  finish,
+};
+inline constexpr int kStageCount = 10;
+
+constexpr std::uint32_t bit(Stage s) { return 1u << static_cast<unsigned>(s); }
+using StageMask = std::uint32_t;
+
+const char* stage_name(Stage s);
+inline constexpr std::array<Stage, kStageCount> kAllStages{
+    Stage::setup,     Stage::initial_integrate, Stage::pre_force, Stage::force,
+    Stage::post_force, Stage::integrate,        Stage::gas_step,  Stage::post_step,
+    Stage::output,    Stage::finish};
+// True for stages that run after the clock advanced within a step.
+constexpr bool after_clock(Stage s) {
+  return s == Stage::gas_step || s == Stage::post_step || s == Stage::output;
+}
+std::string stage_mask_text(StageMask m);
+
+}  // namespace granflow

@@ -1,0 +1,181 @@
+// The simulation state: particle arrays (structure of arrays), the species
+// table, per-contact history storage, and grid fields on a lab-fixed grid.
+// Components get typed pointers to whole arrays; nothing is looked up by name
+// inside a loop.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "granflow/parameters.hpp"
+
+namespace granflow {
+
+// One species (SPEC §6: each species has three masses per volume: the one
+// gravity acts on, the one collisions see, and the one gas forces accelerate).
+struct Species {
+  std::string name;
+  double density = 0;            // nominal material density [kg/m^3]
+  double density_gravity = 0;    // gravitational mass per volume
+  double density_collision = 0;  // collisional (inertial) mass per volume
+  double density_gas = 0;        // mass the gas forces accelerate, per volume
+};
+
+class SpeciesTable {
+ public:
+  int add(Species s);  // returns its index; duplicate names are a logic error
+  int size() const { return static_cast<int>(species_.size()); }
+  const Species& operator[](int i) const { return species_[static_cast<std::size_t>(i)]; }
+  // -1 when unknown.
+  int find(const std::string& name) const;
+  std::vector<std::string> names() const;
+  // The index of the species named by string parameter `param` of `p`, or an
+  // InputError at that parameter naming the valid species.
+  int require(const Parameters& p, const std::string& param) const;
+
+ private:
+  std::vector<Species> species_;
+};
+
+// Particle arrays, one contiguous array per field, all carved from one pool.
+// Array starts are staggered by different multiples of 64 bytes modulo the
+// 4 KiB page so the streams of a particle loop do not all map to the same L1
+// cache sets (see shared/bench/README.md, point 1).
+class ParticleArrays {
+ public:
+  ParticleArrays();
+  ~ParticleArrays();
+  ParticleArrays(const ParticleArrays&) = delete;
+  ParticleArrays& operator=(const ParticleArrays&) = delete;
+
+  std::size_t size() const { return n_; }
+  std::size_t capacity() const { return capacity_; }
+  void reserve(std::size_t n);
+  void resize(std::size_t n);  // new entries are zeroed
+
+  // Typed whole-array access.
+  Vec3* position() { return pos_; }
+  Vec3* velocity() { return vel_; }
+  Vec3* angular_velocity() { return omega_; }
+  Vec3* force() { return force_; }
+  Vec3* torque() { return torque_; }
+  double* radius() { return radius_; }
+  std::int32_t* species() { return species_; }
+  std::int64_t* id() { return id_; }
+  double* mass_gravity() { return m_grav_; }
+  double* mass_collision() { return m_coll_; }
+  double* mass_gas() { return m_gas_; }
+  double* inertia() { return inertia_; }  // moment of inertia, from the collisional mass
+  const Vec3* position() const { return pos_; }
+  const Vec3* velocity() const { return vel_; }
+  const Vec3* angular_velocity() const { return omega_; }
+  const Vec3* force() const { return force_; }
+  const Vec3* torque() const { return torque_; }
+  const double* radius() const { return radius_; }
+  const std::int32_t* species() const { return species_; }
+  const std::int64_t* id() const { return id_; }
+  const double* mass_gravity() const { return m_grav_; }
+  const double* mass_collision() const { return m_coll_; }
+  const double* mass_gas() const { return m_gas_; }
+  const double* inertia() const { return inertia_; }
+
+  // Byte offset of each array's start within a 4 KiB page (for the layout test).
+  std::vector<std::size_t> page_offsets() const;
+
+ private:
+  struct Field {
+    void** ptr;
+    std::size_t elem;
+  };
+  std::vector<Field> fields();
+  void reallocate(std::size_t capacity);
+
+  std::size_t n_ = 0, capacity_ = 0;
+  unsigned char* pool_ = nullptr;
+  Vec3 *pos_ = nullptr, *vel_ = nullptr, *omega_ = nullptr, *force_ = nullptr, *torque_ = nullptr;
+  double *radius_ = nullptr, *m_grav_ = nullptr, *m_coll_ = nullptr, *m_gas_ = nullptr,
+         *inertia_ = nullptr;
+  std::int32_t* species_ = nullptr;
+  std::int64_t* id_ = nullptr;
+};
+
+// Per-contact history (e.g. the tangential spring of Cundall-Strack): a fixed
+// number of doubles per contact, stored beside a list of contact keys. When the
+// neighbour list is rebuilt, remap() carries each surviving contact's values to
+// its new slot and drops the contacts that ended.
+class ContactHistory {
+ public:
+  using Key = std::uint64_t;  // make_key(id_i, id_j), order-independent
+  static Key make_key(std::int64_t id_a, std::int64_t id_b);
+
+  void set_width(int values_per_contact);
+  int width() const { return width_; }
+  std::size_t size() const { return keys_.size(); }
+  const std::vector<Key>& keys() const { return keys_; }
+  double* values(std::size_t slot) { return values_.data() + slot * static_cast<std::size_t>(width_); }
+  double* data() { return values_.data(); }
+
+  // The new contact list; returns how many contacts kept their history.
+  std::size_t remap(const std::vector<Key>& new_keys);
+
+ private:
+  int width_ = 0;
+  std::vector<Key> keys_;
+  std::vector<double> values_;
+};
+
+// A lab-fixed structured grid beside the particles (the gas grid of SPEC §5).
+struct GridSpec {
+  Vec3 origin = Vec3::Zero();
+  Vec3 spacing = Vec3::Ones();
+  std::array<int, 3> cells{1, 1, 1};
+  int dimensions = 3;  // 2: an (x, z) grid, one cell in y
+  std::size_t cell_count() const {
+    return static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(cells[1]) *
+           static_cast<std::size_t>(cells[2]);
+  }
+};
+
+class GridFields {
+ public:
+  explicit GridFields(GridSpec spec) : spec_(spec) {}
+  const GridSpec& spec() const { return spec_; }
+  // Adds (or returns the existing) field with `components` values per cell.
+  int add(const std::string& name, int components = 1);
+  int find(const std::string& name) const;  // -1 when absent
+  double* data(int field) { return fields_[static_cast<std::size_t>(field)].data.data(); }
+  int components(int field) const { return fields_[static_cast<std::size_t>(field)].components; }
+  std::vector<std::string> names() const;
+
+ private:
+  struct Field {
+    std::string name;
+    int components;
+    std::vector<double> data;
+  };
+  GridSpec spec_;
+  std::vector<Field> fields_;
+};
+
+struct State {
+  SpeciesTable species;
+  ParticleArrays particles;
+  // Per-species acceleration terms (gravity, frame accelerations): zeroed by
+  // the core at the start of pre_force, added to by force modifiers, applied
+  // by the integrator in its own pass (no extra pass over the particles).
+  std::vector<Vec3> species_acceleration;
+  ContactHistory contact_history;
+  std::optional<GridFields> grid;
+  std::int64_t next_id = 0;
+
+  // Appends one particle; masses from the species' densities and the radius.
+  std::size_t add_particle(int species, double radius, const Vec3& position,
+                           const Vec3& velocity = Vec3::Zero(),
+                           const Vec3& angular_velocity = Vec3::Zero());
+};
+
+}  // namespace granflow

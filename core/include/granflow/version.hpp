@@ -1,0 +1,15 @@
+#pragma once
+// The plugin API version. Bump it whenever a public header changes in a way
+// that breaks binary compatibility with built plugins; the loader refuses a
+// plugin built against another value.
+#ifdef GRANFLOW_PLUGIN_API_VERSION_OVERRIDE  // only for the mismatch test plugin
+#define GRANFLOW_PLUGIN_API_VERSION GRANFLOW_PLUGIN_API_VERSION_OVERRIDE
+#else
+#define GRANFLOW_PLUGIN_API_VERSION 1
+#endif
+
+namespace granflow {
+inline constexpr int kPluginApiVersion = 1;  // what this core accepts
+const char* version_string();                // "0.1.0"
+const char* build_id();                      // git revision at build time
+}  // namespace granflow

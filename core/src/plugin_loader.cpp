@@ -1,0 +1,164 @@
+#include "granflow/plugin_loader.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+#include "granflow/plugin.hpp"
+
+namespace granflow {
+
+namespace fs = std::filesystem;
+namespace dll = boost::dll;
+
+PluginLoader::PluginLoader(Registry& registry) : registry_(registry) {}
+
+void PluginLoader::add_search_dir(const fs::path& dir) { dirs_.push_back(dir); }
+
+fs::path PluginLoader::builtin_plugin_dir() {
+  // The core library lives in <prefix>/lib; plugins in <prefix>/lib/granflow/plugins.
+  // The same holds in the build tree.
+  boost::system::error_code ec;
+  auto here = dll::this_line_location(ec);
+  if (ec) return {};
+  return (fs::path(here.parent_path().string()) / "granflow" / "plugins").lexically_normal();
+}
+
+std::vector<fs::path> PluginLoader::search_dirs() const {
+  std::vector<fs::path> d = dirs_;
+  if (const char* env = std::getenv("GRANFLOW_PLUGIN_PATH")) {
+    std::string s = env;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t end = s.find(':', start);
+      if (end == std::string::npos) end = s.size();
+      if (end > start) d.emplace_back(s.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  if (auto b = builtin_plugin_dir(); !b.empty()) d.push_back(b);
+  return d;
+}
+
+std::string PluginLoader::file_name_for(const std::string& name) { return "granflow_" + name + ".so"; }
+
+fs::path PluginLoader::find_file(const std::string& name) const {
+  for (const auto& d : search_dirs()) {
+    fs::path p = d / file_name_for(name);
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p;
+  }
+  return {};
+}
+
+static std::string dirs_text(const std::vector<fs::path>& dirs) {
+  std::vector<std::string> s;
+  for (const auto& d : dirs) s.push_back(d.string());
+  return s.empty() ? "(no folders)" : join(s, ", ");
+}
+
+const PluginRecord& PluginLoader::load(const std::string& name_or_path) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 3 && name_or_path.ends_with(".so"));
+  if (is_path) return load_file(name_or_path);
+  fs::path f = find_file(name_or_path);
+  if (f.empty()) {
+    std::string hint = did_you_mean(name_or_path, available());
+    throw PluginError("plugin '" + name_or_path + "' not found: no file " + file_name_for(name_or_path) + " in " +
+                      dirs_text(search_dirs()) + (hint.empty() ? "" : "; " + hint) +
+                      " (add a folder with `plugins: paths:` in the scenario or GRANFLOW_PLUGIN_PATH)");
+  }
+  return load_file(f);
+}
+
+const PluginRecord& PluginLoader::load_file(const fs::path& file) {
+  std::error_code ec;
+  fs::path canon = fs::weakly_canonical(file, ec);
+  if (ec) canon = file;
+  for (const auto& r : loaded_)
+    if (r.path == canon) return r;
+  if (!fs::exists(canon, ec)) throw PluginError("plugin file '" + file.string() + "' does not exist");
+  if (!fs::is_regular_file(canon, ec)) throw PluginError("plugin file '" + file.string() + "' is not a regular file");
+
+  auto lib = std::make_shared<dll::shared_library>();
+  boost::system::error_code lec;
+  // Local symbols (no RTLD_GLOBAL): plugins cannot clash with each other's
+  // symbols; resolve everything now so a missing symbol fails here, clearly.
+  lib->load(dll::fs::path(canon.string()), dll::load_mode::rtld_local | dll::load_mode::rtld_now, lec);
+  if (lec || !lib->is_loaded()) {
+    throw PluginError("'" + file.string() + "' is not a loadable shared library (" + lec.message() +
+                      "); a plugin is a .so built with granflow_add_plugin()");
+  }
+  if (!lib->has(GRANFLOW_PLUGIN_ENTRY_SYMBOL)) {
+    throw PluginError("'" + file.string() + "' is a shared library but not a granflow plugin: it exports no '" +
+                      std::string(GRANFLOW_PLUGIN_ENTRY_SYMBOL) + "' (declare one with GRANFLOW_PLUGIN(...))");
+  }
+  using Entry = const granflow_plugin_descriptor*();
+  const granflow_plugin_descriptor* d = lib->get_alias<Entry>(GRANFLOW_PLUGIN_ENTRY_SYMBOL)();
+  if (!d) throw PluginError("plugin '" + file.string() + "' returned no descriptor");
+  if (d->api_version != kPluginApiVersion) {
+    throw PluginError("plugin '" + file.string() + "' was built against plugin API version " +
+                      std::to_string(d->api_version) + ", but this granflow (" + version_string() +
+                      ") provides API version " + std::to_string(kPluginApiVersion) +
+                      "; rebuild the plugin against this granflow");
+  }
+  PluginRecord rec;
+  rec.name = d->name ? d->name : "";
+  rec.version = d->version ? d->version : "";
+  rec.description = d->description ? d->description : "";
+  rec.api_version = d->api_version;
+  rec.path = canon;
+  for (const auto& r : loaded_)
+    if (r.name == rec.name)
+      throw PluginError("two plugins are both named '" + rec.name + "': " + r.path.string() + " and " + canon.string());
+  Registrar reg(registry_, rec.name, lib);
+  try {
+    d->register_components(reg);
+  } catch (...) {
+    registry_.remove_plugin(rec.name);  // all or nothing
+    throw;
+  }
+  rec.components = reg.added();
+  loaded_.push_back(std::move(rec));
+  return loaded_.back();
+}
+
+bool PluginLoader::load_for_component(const std::string& type) {
+  fs::path f = find_file(type);
+  if (f.empty()) return false;
+  load_file(f);
+  return registry_.find(type) != nullptr;
+}
+
+std::vector<std::string> PluginLoader::available() const {
+  std::vector<std::string> names;
+  for (const auto& d : search_dirs()) {
+    std::error_code ec;
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+      std::string f = it->path().filename().string();
+      if (f.starts_with("granflow_") && f.ends_with(".so")) {
+        std::string n = f.substr(9, f.size() - 12);
+        if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+      }
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> PluginLoader::load_all() {
+  std::vector<std::string> failures;
+  for (const auto& n : available()) {
+    try {
+      load(n);
+    } catch (const std::exception& e) {
+      failures.push_back(e.what());
+    }
+  }
+  return failures;
+}
+
+}  // namespace granflow

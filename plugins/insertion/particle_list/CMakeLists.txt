@@ -1,0 +1,1 @@
+granflow_add_plugin(particle_list particle_list.cpp)

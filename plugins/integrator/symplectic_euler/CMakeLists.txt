@@ -1,0 +1,1 @@
+granflow_add_plugin(symplectic_euler symplectic_euler.cpp)

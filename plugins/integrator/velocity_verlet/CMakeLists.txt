@@ -1,0 +1,1 @@
+granflow_add_plugin(velocity_verlet velocity_verlet.cpp)

@@ -1,0 +1,1 @@
+granflow_add_plugin(scalar_series scalar_series.cpp)
