@@ -1,6 +1,7 @@
 #include "granflow/errors.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace granflow {
 
@@ -24,6 +25,16 @@ InputError::InputError(SourceLocation where, std::string message, std::string co
       message_(std::move(message)),
       component_(std::move(component)),
       parameter_(std::move(parameter)) {}
+
+InputError::~InputError() = default;
+PluginError::~PluginError() = default;
+RunError::~RunError() = default;
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 
 static std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);

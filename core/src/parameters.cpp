@@ -41,12 +41,7 @@ ParamSpec& ParamSpec::below(double v) { max = v; max_exclusive = true; return *t
 ParamSpec& ParamSpec::items(std::size_t lo, std::size_t hi) { min_items = lo; max_items = hi; return *this; }
 ParamSpec& ParamSpec::describe(std::string d) { doc = std::move(d); return *this; }
 
-static std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+static std::string fmt(double v) { return number_text(v); }
 
 std::string ParamSpec::range_text() const {
   std::string r;

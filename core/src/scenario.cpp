@@ -90,7 +90,7 @@ struct Loader {
         if (!n->is_scalar() || n->scalar.empty())
           throw InputError(n->location, std::string(key) + ": expected a file name, got " + n->kind_name());
         fs::path p = n->scalar;
-        if (p.is_relative()) p = dir / p;
+        if (p.is_relative()) p = (dir / p).lexically_normal();
         merge_into(merged, load_file(p, n->location));
       }
     }
@@ -233,10 +233,10 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   st.end_time = sim.number("end_time");
   st.seed = static_cast<std::uint64_t>(sim.integer("seed"));
   if (!(st.end_time > st.start_time))
-    throw sim.error("end_time", "end_time (" + std::to_string(st.end_time) + " s) must be after start_time (" +
-                                    std::to_string(st.start_time) + " s)");
+    throw sim.error("end_time", "end_time (" + number_text(st.end_time) + " s) must be after start_time (" +
+                                    number_text(st.start_time) + " s)");
   const double n = (st.end_time - st.start_time) / st.time_step;
-  if (n > 1e13) throw sim.error("time_step", "the run would take " + std::to_string(n) + " steps (limit 1e13)");
+  if (n > 1e13) throw sim.error("time_step", "the run would take " + number_text(n) + " steps (limit 1e13)");
   st.steps = std::fabs(n - std::round(n)) <= 1e-9 * std::max(1.0, n) ? std::llround(n)
                                                                       : static_cast<std::int64_t>(std::ceil(n));
   st.steps = std::max<std::int64_t>(st.steps, 1);
@@ -323,9 +323,9 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
       const double ratio = cp.number("interval") / st.time_step;
       const double k = std::round(ratio);
       if (k < 1 || std::fabs(ratio - k) > 1e-6 * k)
-        throw cp.error("interval", "interval " + std::to_string(cp.number("interval")) +
-                                       " s is not a whole number of time steps (" + std::to_string(st.time_step) +
-                                       " s): the ratio is " + std::to_string(ratio) + "; use `every: " +
+        throw cp.error("interval", "interval " + number_text(cp.number("interval")) +
+                                       " s is not a whole number of time steps (" + number_text(st.time_step) +
+                                       " s): the ratio is " + number_text(ratio) + "; use `every: " +
                                        std::to_string(static_cast<long long>(std::max(1.0, k))) +
                                        "` or adjust the time step");
       spec.every = static_cast<long long>(k);

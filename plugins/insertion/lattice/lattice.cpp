@@ -35,9 +35,9 @@ class Lattice final : public Component {
     double a = std::cbrt(size.prod() / static_cast<double>(count_));
     for (int iter = 0; iter < 200 && cells(a) < count_; ++iter) a *= 0.99;
     if (cells(a) < count_ || a < 2 * radius_)
-      throw p.error("count", std::to_string(count_) + " particles of radius " + std::to_string(radius_) +
+      throw p.error("count", std::to_string(count_) + " particles of radius " + number_text(radius_) +
                                  " m do not fit in the region without overlapping (lattice spacing would be " +
-                                 std::to_string(a) + " m, needs >= " + std::to_string(2 * radius_) + " m)");
+                                 number_text(a) + " m, needs >= " + number_text(2 * radius_) + " m)");
     spacing_ = a;
   }
 

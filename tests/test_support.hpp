@@ -1,0 +1,97 @@
+// Helpers shared by the tests: temporary folders, files, scenario builds,
+// and running the granflow executable as a user would.
+#pragma once
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "granflow/plugin_loader.hpp"
+#include "granflow/scenario.hpp"
+#include "granflow/simulation.hpp"
+
+namespace gftest {
+
+namespace fs = std::filesystem;
+
+inline fs::path source_dir() { return GRANFLOW_SOURCE_DIR; }
+inline fs::path test_plugin_dir() { return GRANFLOW_TEST_PLUGIN_DIR; }
+
+// A fresh folder under the system temp folder, removed at destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() / ("granflow-test-" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  fs::path path_;
+};
+
+inline std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A simulation built from scenario text through the whole path a user takes
+// (plugins found by name, every block validated). Test plugins are on the path.
+struct Built {
+  granflow::Registry registry;
+  std::unique_ptr<granflow::PluginLoader> loader;
+  std::unique_ptr<granflow::Simulation> sim;
+};
+inline std::unique_ptr<Built> build(const std::string& yaml, const fs::path& dir = fs::temp_directory_path()) {
+  auto b = std::make_unique<Built>();
+  b->loader = std::make_unique<granflow::PluginLoader>(b->registry);
+  b->loader->add_search_dir(test_plugin_dir());
+  granflow::Scenario sc = granflow::load_scenario_text(yaml, "test.yaml", dir);
+  granflow::ResolvedScenario r = granflow::resolve_scenario(sc, b->registry, *b->loader);
+  b->sim = std::make_unique<granflow::Simulation>(sc, std::move(r));
+  return b;
+}
+
+struct CliResult {
+  int status = -1;  // exit code, or 128+signal
+  std::string out, err;
+};
+
+// Runs the granflow executable with arguments (shell-quoted by the caller).
+inline CliResult run_cli(const std::string& args, const fs::path& cwd = {}) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out", err = tmp.path() / "err";
+  std::string cmd;
+  if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && ";
+  cmd += std::string("env -u GRANFLOW_PLUGIN_PATH '") + GRANFLOW_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  int raw = std::system(cmd.c_str());
+  CliResult r;
+  if (WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
+  else if (WIFSIGNALED(raw)) r.status = 128 + WTERMSIG(raw);
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
+}
+
+}  // namespace gftest

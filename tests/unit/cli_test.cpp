@@ -1,0 +1,133 @@
+// The command line as a user meets it: every kind of bad input gives one
+// clear line and a non-zero exit, no crash, and writes nothing.
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using gftest::CliResult;
+using gftest::run_cli;
+using gftest::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string env_plugins() { return "GRANFLOW_PLUGIN_PATH='" + gftest::test_plugin_dir().string() + "' "; }
+
+CliResult run_with_test_plugins(const std::string& args, const fs::path& cwd) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out", err = tmp.path() / "err";
+  std::string cmd = "cd '" + cwd.string() + "' && " + env_plugins() + "'" + GRANFLOW_EXE + "' " + args + " >'" +
+                    out.string() + "' 2>'" + err.string() + "'";
+  int raw = std::system(cmd.c_str());
+  CliResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  r.out = gftest::read_file(out);
+  r.err = gftest::read_file(err);
+  return r;
+}
+
+void expect_clean_failure(const CliResult& r, const std::string& what) {
+  EXPECT_EQ(r.status, 1) << what << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("granflow: ", 0), 0u) << what << ": " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": one line expected:\n" << r.err;
+  EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+TEST(Cli, EveryBadInputGivesOneClearErrorAndWritesNothing) {
+  const fs::path dir = gftest::source_dir() / "tests/data/bad";
+  int cases = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const fs::path file = entry.path();
+    std::string first;
+    std::getline(std::ifstream(file) >> std::ws, first);
+    ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << file << " lacks its '# expect: REGEX' line";
+    const std::regex expect(first.substr(10));
+    TempDir cwd;
+    CliResult r = run_with_test_plugins("run --quiet '" + file.string() + "'", cwd.path());
+    expect_clean_failure(r, file.filename().string());
+    EXPECT_TRUE(std::regex_search(r.err, expect)) << file.filename() << "\n  got:  " << r.err << "  want: " << first;
+    EXPECT_TRUE(fs::is_empty(cwd.path())) << file.filename() << " left files behind";
+    ++cases;
+  }
+  EXPECT_GE(cases, 25);
+}
+
+TEST(Cli, UnreadableScenarioFiles) {
+  TempDir d;
+  CliResult a = run_cli("validate '" + (d.path() / "nothing.yaml").string() + "'");
+  expect_clean_failure(a, "missing file");
+  EXPECT_NE(a.err.find("nothing.yaml: cannot read scenario file: no such file"), std::string::npos) << a.err;
+  CliResult b = run_cli("validate '" + d.path().string() + "'");
+  expect_clean_failure(b, "folder");
+  EXPECT_NE(b.err.find("not a regular file"), std::string::npos) << b.err;
+  CliResult u = run_cli("frobnicate");
+  EXPECT_EQ(u.status, 2);
+  EXPECT_NE(u.err.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+TEST(Cli, ASecondRunDoesNotClobberTheFirst) {
+  TempDir d;
+  const std::string scene = (gftest::source_dir() / "scenarios/examples/free_flight.yaml").string();
+  CliResult first = run_cli("run --quiet --output out '" + scene + "'", d.path());
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_NE(first.out.find("output: " + (d.path() / "out").string()), std::string::npos) << first.out;
+  const std::string series = gftest::read_file(d.path() / "out/series.csv");
+  ASSERT_FALSE(series.empty());
+  const auto stamp = fs::last_write_time(d.path() / "out/series.csv");
+  CliResult second = run_cli("run --quiet --output out '" + scene + "'", d.path());
+  expect_clean_failure(second, "clobber");
+  EXPECT_NE(second.err.find("already holds files (an earlier run?); nothing was written"), std::string::npos) << second.err;
+  EXPECT_EQ(gftest::read_file(d.path() / "out/series.csv"), series);
+  EXPECT_EQ(fs::last_write_time(d.path() / "out/series.csv"), stamp);
+  CliResult third = run_cli("run --quiet --overwrite --output out '" + scene + "'", d.path());
+  EXPECT_EQ(third.status, 0) << third.err;
+}
+
+TEST(Cli, RunPrintsTimingTableAndSavesIt) {
+  TempDir d;
+  CliResult r = run_cli("run --output o '" + (gftest::source_dir() / "scenarios/examples/fountain.yaml").string() + "'",
+                        d.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("where the time went (5000 steps, 4000 particles"), std::string::npos) << r.out;
+  const std::string t = gftest::read_file(d.path() / "o/timing.txt");
+  EXPECT_NE(t.find("integrator             velocity_verlet      initial_integrate        5000"), std::string::npos) << t;
+  EXPECT_NE(gftest::read_file(d.path() / "o/scenario.resolved.yaml").find("velocity_verlet"), std::string::npos);
+}
+
+TEST(Cli, ExampleScenesValidate) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(gftest::source_dir() / "scenarios")) {
+    if (e.path().extension() != ".yaml" || e.path().filename().string().starts_with("base")) continue;
+    CliResult r = run_cli("validate '" + e.path().string() + "'");
+    EXPECT_EQ(r.status, 0) << e.path() << ": " << r.err;
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
+TEST(Cli, PluginsAndDescribeListWhatIsInstalled) {
+  CliResult p = run_cli("plugins");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.out.find("velocity_verlet 1.0.0  (API 1, "), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("    gravity  [force]"), std::string::npos) << p.out;
+  CliResult d = run_cli("describe lattice");
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_NE(d.out.find("  count : integer\n      number of particles\n      default: required   allowed: [1, 100000000]"),
+            std::string::npos) << d.out;
+  CliResult bad = run_cli("describe latice");
+  expect_clean_failure(bad, "describe");
+  EXPECT_NE(bad.err.find("did you mean 'lattice'?"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, ScenarioReferenceInDocsIsCurrent) {
+  CliResult r = run_cli("reference");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string committed = gftest::read_file(gftest::source_dir() / "docs/scenario-reference.md");
+  EXPECT_TRUE(r.out == committed)
+      << "docs/scenario-reference.md is stale: regenerate it with "
+         "build/bin/granflow reference --output docs/scenario-reference.md";
+}

@@ -1,0 +1,100 @@
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace granflow;
+
+namespace {
+
+// A component that records every call, registered in-process (no plugin).
+std::vector<std::string>* g_log = nullptr;
+
+class Recorder final : public Component {
+ public:
+  static ParamSchema schema() { return ParamSchema(); }
+  static StageMask stages() {
+    StageMask m = 0;
+    for (Stage s : kAllStages) m |= bit(s);
+    return m;
+  }
+  Recorder(const Parameters&, const BuildContext& b) : name_(b.instance) {}
+  void run(Stage s, RunContext& ctx) override {
+    g_log->push_back(name_ + ":" + stage_name(s) + "@" + std::to_string(ctx.step));
+  }
+
+ private:
+  std::string name_;
+};
+
+
+}  // namespace
+
+namespace {
+std::unique_ptr<Simulation> recorder_sim(const std::string& components, Registry& reg) {
+  ComponentInfo info;
+  info.name = "recorder";
+  info.family = "analysis";
+  info.stages = Recorder::stages();
+  info.create = [](const Parameters& p, const BuildContext& b) -> Component* { return new Recorder(p, b); };
+  reg.add(info);
+  PluginLoader loader(reg);
+  Scenario sc = load_scenario_text("simulation: {time_step: 1, end_time: 4}\ncomponents:\n" + components, "t.yaml", ".");
+  return std::make_unique<Simulation>(sc, resolve_scenario(sc, reg, loader));
+}
+}  // namespace
+
+TEST(Scheduler, StagesRunInTheDocumentedOrderAtTheirRates) {
+  std::vector<std::string> log;
+  g_log = &log;
+  Registry reg;
+  auto sim = recorder_sim("  a: {type: recorder}\n  b: {type: recorder, every: 2}\n", reg);
+  sim->advance(2);
+  std::vector<std::string> want{
+      "a:setup@0", "b:setup@0",
+      // initial forces at t0
+      "a:pre_force@0", "b:pre_force@0", "a:force@0", "b:force@0", "a:post_force@0", "b:post_force@0",
+      // step 0 (b runs at index 0 before the clock, and not after: 1 completed step)
+      "a:initial_integrate@0", "b:initial_integrate@0", "a:pre_force@0", "b:pre_force@0", "a:force@0", "b:force@0",
+      "a:post_force@0", "b:post_force@0", "a:integrate@0", "b:integrate@0", "a:gas_step@1", "a:post_step@1",
+      "a:output@1",
+      // step 1 (b skips index 1, runs after the clock: 2 completed steps)
+      "a:initial_integrate@1", "a:pre_force@1", "a:force@1", "a:post_force@1", "a:integrate@1", "a:gas_step@2",
+      "b:gas_step@2", "a:post_step@2", "b:post_step@2", "a:output@2", "b:output@2"};
+  EXPECT_EQ(log, want);
+  EXPECT_DOUBLE_EQ(sim->time(), 2.0);
+  g_log = nullptr;
+}
+
+TEST(Scheduler, IntervalMustBeAWholeNumberOfSteps) {
+  std::vector<std::string> log;
+  g_log = &log;
+  Registry reg;
+  try {
+    recorder_sim("  gas: {type: recorder, interval: 2.5}\n", reg);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("interval 2.5 s is not a whole number of time steps (1 s): the ratio is 2.5; use `every: 3`"),
+              std::string::npos) << e.what();
+  }
+  Registry reg2;
+  auto sim = recorder_sim("  gas: {type: recorder, interval: 3}\n", reg2);
+  EXPECT_EQ(sim->scheduler().entries()[0].every, 3);
+  g_log = nullptr;
+}
+
+TEST(Scheduler, TimingTableHasARowPerComponentAndStage) {
+  std::vector<std::string> log;
+  g_log = &log;
+  Registry reg;
+  auto sim = recorder_sim("  a: {type: recorder}\n", reg);
+  sim->advance(3);
+  std::ostringstream out;
+  sim->scheduler().write_timing_table(out, 1.0);
+  const std::string t = out.str();
+  EXPECT_NE(t.find("a                      recorder             integrate                   3"), std::string::npos) << t;
+  EXPECT_NE(t.find("clear forces           (core)               pre_force                   4"), std::string::npos) << t;
+  EXPECT_NE(t.find("per stage:"), std::string::npos);
+  g_log = nullptr;
+}

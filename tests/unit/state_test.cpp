@@ -1,0 +1,86 @@
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "granflow/state.hpp"
+
+using namespace granflow;
+
+TEST(State, ParticleArraysGrowKeepValuesAndZeroNewEntries) {
+  ParticleArrays p;
+  p.resize(3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    p.position()[i] = Vec3(1.0 * i, 2.0, 3.0);
+    p.id()[i] = static_cast<std::int64_t>(10 + i);
+  }
+  p.resize(5000);
+  EXPECT_GE(p.capacity(), 5000u);
+  EXPECT_EQ(p.position()[2], Vec3(2, 2, 3));
+  EXPECT_EQ(p.id()[1], 11);
+  EXPECT_EQ(p.velocity()[4999], Vec3::Zero());
+  EXPECT_EQ(p.radius()[4000], 0.0);
+  p.resize(2);
+  EXPECT_EQ(p.size(), 2u);
+  p.resize(3);
+  EXPECT_EQ(p.position()[2], Vec3::Zero());  // re-grown entries are fresh
+}
+
+TEST(State, ArrayStartsAreStaggeredWithinThePage) {
+  // Large arrays that all start at the same page offset thrash the L1 sets
+  // (shared/bench/README.md); the pool staggers them.
+  ParticleArrays p;
+  p.resize(30000);
+  std::set<std::size_t> offsets;
+  for (std::size_t o : p.page_offsets()) offsets.insert(o / 64);  // cache-line index in the page
+  EXPECT_EQ(offsets.size(), p.page_offsets().size());
+}
+
+TEST(State, AddParticleDerivesTheThreeMassesFromTheSpecies) {
+  State s;
+  s.species.add({"bronze", 8900, 2525, 4100, 8900});
+  s.species_acceleration.assign(1, Vec3::Zero());
+  const double r = 55e-6, V = 4.0 / 3.0 * M_PI * r * r * r;
+  std::size_t i = s.add_particle(0, r, Vec3(1, 2, 3), Vec3(0, 0, 1));
+  const auto& P = s.particles;
+  EXPECT_DOUBLE_EQ(P.mass_gravity()[i], 2525 * V);
+  EXPECT_DOUBLE_EQ(P.mass_collision()[i], 4100 * V);
+  EXPECT_DOUBLE_EQ(P.mass_gas()[i], 8900 * V);
+  EXPECT_DOUBLE_EQ(P.inertia()[i], 0.4 * 4100 * V * r * r);
+  EXPECT_EQ(P.id()[i], 0);
+  EXPECT_EQ(s.add_particle(0, r, Vec3::Zero()), 1u);
+  EXPECT_EQ(P.id()[1], 1);
+  EXPECT_THROW(s.add_particle(3, r, Vec3::Zero()), std::logic_error);
+}
+
+TEST(State, ContactHistorySurvivesReorderingAndDropsEndedContacts) {
+  ContactHistory h;
+  using K = ContactHistory::Key;
+  EXPECT_EQ(ContactHistory::make_key(3, 7), ContactHistory::make_key(7, 3));
+  h.set_width(3);
+  std::vector<K> first{ContactHistory::make_key(0, 1), ContactHistory::make_key(1, 2), ContactHistory::make_key(2, 5)};
+  EXPECT_EQ(h.remap(first), 0u);
+  for (std::size_t c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) h.values(c)[k] = 10.0 * static_cast<double>(c) + k;
+  // Rebuilt list: (2,5) moved first, (0,1) ended, (4,6) is new.
+  std::vector<K> second{ContactHistory::make_key(5, 2), ContactHistory::make_key(4, 6), ContactHistory::make_key(1, 2)};
+  EXPECT_EQ(h.remap(second), 2u);
+  EXPECT_EQ(h.values(0)[2], 22.0);
+  EXPECT_EQ(h.values(1)[0], 0.0);
+  EXPECT_EQ(h.values(2)[1], 11.0);
+  EXPECT_EQ(h.size(), 3u);
+}
+
+TEST(State, GridFieldsLiveOnALabFixedGrid) {
+  GridSpec g;
+  g.cells = {10, 1, 20};
+  g.dimensions = 2;
+  GridFields f(g);
+  int eps = f.add("voidage");
+  int u = f.add("gas_velocity", 3);
+  EXPECT_EQ(f.add("voidage"), eps);
+  EXPECT_EQ(f.find("gas_velocity"), u);
+  EXPECT_EQ(f.find("pressure"), -1);
+  f.data(u)[3 * 199 + 2] = 1.5;  // last cell, z component
+  EXPECT_EQ(f.components(u), 3);
+  EXPECT_THROW(f.add("voidage", 2), std::logic_error);
+}

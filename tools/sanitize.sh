@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the unit and verification tests with AddressSanitizer and
+# UndefinedBehaviorSanitizer in ./build-asan and runs them; any sanitizer
+# report fails (halt_on_error). The install test is left out of this build.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${GRANFLOW_ASAN_BUILD_DIR:-$root/build-asan}
+bash "$root/tools/install-deps.sh"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DGRANFLOW_SANITIZE=ON >/dev/null
+cmake --build "$build" -j"$(nproc)"
+export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+cd "$build"
+ctest --output-on-failure -j"$(nproc)" -L "unit|verification" --timeout 600
