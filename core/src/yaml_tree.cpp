@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace granflow {
@@ -99,15 +100,74 @@ struct Converter {
 
 }  // namespace
 
+namespace {
+
+// Records where the first event of a document is; used to find what the
+// parser left unread.
+struct FirstEvent final : YAML::EventHandler {
+  YAML::Mark mark;
+  bool content = false;  // saw anything but an empty (null) document
+  bool seen = false;
+  void at(const YAML::Mark& m, bool real) {
+    if (!seen) mark = m;
+    seen = true;
+    content = content || real;
+  }
+  void OnDocumentStart(const YAML::Mark& m) override { at(m, false); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { at(m, false); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { at(m, true); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { at(m, true); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    at(m, true);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    at(m, true);
+  }
+  void OnMapEnd() override {}
+};
+
+// Counts "---" document-start markers that follow content: per the YAML spec
+// a marker at column 0 cannot occur inside a scalar, so each one after the
+// first document's content starts another document.
+bool has_second_document(const std::string& text) {
+  bool content = false;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + pos, end - pos);
+    const bool marker = line.starts_with("---") && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    if (marker && content) return true;
+    std::size_t first = line.find_first_not_of(" \t\r");
+    if (!marker && first != std::string_view::npos && line[first] != '#' && line[first] != '%') content = true;
+    if (marker && line.find_first_not_of(" \t\r", 3) != std::string_view::npos) content = true;  // "--- value"
+    pos = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
 YNode parse_yaml_text(const std::string& text, const std::string& file_name) {
   YAML::Node doc;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      throw InputError(SourceLocation{file_name, 0, 0},
-                       "holds " + std::to_string(docs.size()) + " YAML documents; a scenario is one document");
+    // YAML::LoadAll is not used: yaml-cpp 0.7 loops forever, allocating, on
+    // some malformed input (e.g. a stray ','; yaml-cpp issue #1040, fixed
+    // upstream in 0.8.1). Load reads one document; a second bounded pass finds
+    // anything the parser left unread.
+    doc = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    FirstEvent first, rest;
+    parser.HandleNextDocument(first);
+    if (parser.HandleNextDocument(rest)) {
+      if (has_second_document(text))
+        throw InputError(SourceLocation{file_name, 0, 0}, "holds more than one YAML document ('---'); a scenario is one document");
+      throw InputError(loc_of(rest.mark, file_name), "malformed YAML: the parser stopped here and could not read the rest "
+                                                     "(check for a stray ',', ']' or '}')");
     }
-    if (!docs.empty()) doc = docs.front();
   } catch (const YAML::Exception& e) {
     throw InputError(loc_of(e.mark, file_name), "malformed YAML: " + e.msg);
   }

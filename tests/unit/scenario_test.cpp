@@ -77,7 +77,11 @@ TEST(Scenario, MalformedYamlGivesTheLine) {
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
   EXPECT_NE(load_error(d.write("dup.yaml", "a: 1\nb: 2\na: 3\n")).find("dup.yaml:3:1: duplicate key 'a'"), std::string::npos);
-  EXPECT_NE(load_error(d.write("two.yaml", "a: 1\n---\nb: 2\n")).find("2 YAML documents"), std::string::npos);
+  EXPECT_NE(load_error(d.write("two.yaml", "a: 1\n---\nb: 2\n")).find("more than one YAML document"), std::string::npos);
+  EXPECT_EQ(load_error(d.write("one.yaml", "# c\n---\na: 1\n")), "");  // a leading marker is one document
+  // yaml-cpp 0.7 stops silently at a stray ',' (and LoadAll would loop forever).
+  EXPECT_NE(load_error(d.write("comma.yaml", ", x}\na: 1\n")).find("malformed YAML"), std::string::npos)
+      << load_error(d.path() / "comma.yaml");
   EXPECT_NE(load_error(d.write("list.yaml", "- a\n- b\n")).find("must be a map of sections"), std::string::npos);
   EXPECT_NE(load_error(d.write("tag.yaml", "a: !include x.yaml\n")).find("YAML tag '!include' is not supported"),
             std::string::npos);
