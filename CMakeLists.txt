@@ -32,7 +32,9 @@ if(GRANFLOW_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(GRANFLOW_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Coverage instrumentation in every library (not only the fuzz target), so
+  # libFuzzer is guided by the loader's and the plugins' branches.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -164,7 +164,7 @@ const ParamSchema& component_common_schema() {
   static const ParamSchema s = [] {
     ParamSchema p("Keys every component block accepts besides its own parameters.");
     p.string("type").make_required().describe("registered component name (see `granflow plugins`)");
-    p.integer("every").at_least(1).describe("run every N particle steps (default 1)");
+    p.integer("every").at_least(1).describe("run every N particle steps (default: the component's own rate, usually 1)");
     p.number("interval", "s").above(0).describe("run every this much simulated time; must be a whole number of time steps");
     p.boolean("enabled").default_bool(true).describe("false leaves the component out of the run");
     return p;
@@ -315,6 +315,7 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     spec.info = info;
     spec.params = std::move(own);
     spec.enabled = cp.flag("enabled");
+    spec.every = info->default_every;
     spec.location = e.key_location;
     if (cp.has("every") && cp.has("interval"))
       throw cp.error("interval", "give either `every` (steps) or `interval` (time), not both");

@@ -32,8 +32,9 @@ class Recorder final : public Component {
 }  // namespace
 
 namespace {
-std::unique_ptr<Simulation> recorder_sim(const std::string& components, Registry& reg) {
+std::unique_ptr<Simulation> recorder_sim(const std::string& components, Registry& reg, long long default_every = 1) {
   ComponentInfo info;
+  info.default_every = default_every;
   info.name = "recorder";
   info.family = "analysis";
   info.stages = Recorder::stages();
@@ -96,5 +97,15 @@ TEST(Scheduler, TimingTableHasARowPerComponentAndStage) {
   EXPECT_NE(t.find("a                      recorder             integrate                   3"), std::string::npos) << t;
   EXPECT_NE(t.find("clear forces           (core)               pre_force                   4"), std::string::npos) << t;
   EXPECT_NE(t.find("per stage:"), std::string::npos);
+  g_log = nullptr;
+}
+
+TEST(Scheduler, AComponentTypeDeclaresItsOwnRateAndASceneMayOverrideIt) {
+  std::vector<std::string> log;
+  g_log = &log;
+  Registry reg;
+  auto sim = recorder_sim("  gas: {type: recorder}\n  fast: {type: recorder, every: 1}\n", reg, 12);
+  EXPECT_EQ(sim->scheduler().entries()[0].every, 12);
+  EXPECT_EQ(sim->scheduler().entries()[1].every, 1);
   g_log = nullptr;
 }

@@ -30,6 +30,7 @@ struct ComponentInfo {
   std::string family;
   std::string doc;
   StageMask stages = 0;
+  long long default_every = 1;  // the type's own rate; a scene's `every`/`interval` overrides it
   ParamSchema schema;
   std::function<Component*(const Parameters&, const BuildContext&)> create;
   std::string plugin;  // name of the plugin that registered it ("" for built-ins)
@@ -65,7 +66,8 @@ class Registrar {
   // One registration line per component:
   //   r.add<Gravity>("gravity", "force", "Uniform gravity with per-species factors");
   // C must provide `static ParamSchema schema()`, `static StageMask stages()` and
-  // a constructor C(const Parameters&, const BuildContext&).
+  // a constructor C(const Parameters&, const BuildContext&); it may provide
+  // `static long long default_every()`, its rate in particle steps (default 1).
   template <class C>
   void add(const std::string& name, const std::string& family, const std::string& doc) {
     ComponentInfo info;
@@ -74,6 +76,7 @@ class Registrar {
     info.family = family;
     info.doc = doc;
     info.stages = C::stages();
+    if constexpr (requires { C::default_every(); }) info.default_every = C::default_every();
     info.schema = C::schema();
     info.create = [](const Parameters& p, const BuildContext& b) -> Component* { return new C(p, b); };
     add_info(std::move(info));

@@ -46,7 +46,7 @@ struct ComponentSpec {
   std::string instance;
   const ComponentInfo* info = nullptr;
   Parameters params;
-  long long every = 1;
+  long long every = 1;  // the type's default_every unless the scene sets every/interval
   bool enabled = true;
   SourceLocation location;
 };
