@@ -178,4 +178,21 @@ struct State {
                            const Vec3& angular_velocity = Vec3::Zero());
 };
 
+// The arrays an integrator pass reads and writes, fetched once per call:
+// acceleration of particle i is f[i] / m[i] + acc[s[i]] (the per-species terms).
+struct IntegrationView {
+  explicit IntegrationView(State& st)
+      : n(st.particles.size()), x(st.particles.position()), v(st.particles.velocity()),
+        w(st.particles.angular_velocity()), f(st.particles.force()), t(st.particles.torque()),
+        m(st.particles.mass_collision()), I(st.particles.inertia()), s(st.particles.species()),
+        acc(st.species_acceleration.data()) {}
+  Vec3 acceleration(std::size_t i) const { return f[i] / m[i] + acc[s[i]]; }
+  std::size_t n;
+  Vec3 *x, *v, *w;
+  const Vec3 *f, *t;
+  const double *m, *I;
+  const std::int32_t* s;
+  const Vec3* acc;
+};
+
 }  // namespace granflow

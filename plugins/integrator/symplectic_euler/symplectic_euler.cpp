@@ -17,22 +17,12 @@ class SymplecticEuler final : public Component {
   SymplecticEuler(const Parameters&, const BuildContext&) {}
 
   void run(Stage, RunContext& ctx) override {
-    auto& P = ctx.state.particles;
-    const Vec3* acc = ctx.state.species_acceleration.data();
+    const IntegrationView p(ctx.state);
     const double dt = ctx.dt;
-    Vec3* x = P.position();
-    Vec3* v = P.velocity();
-    Vec3* w = P.angular_velocity();
-    const Vec3* f = P.force();
-    const Vec3* t = P.torque();
-    const double* m = P.mass_collision();
-    const double* I = P.inertia();
-    const std::int32_t* s = P.species();
-    const std::size_t n = P.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      v[i] += (f[i] / m[i] + acc[s[i]]) * dt;
-      x[i] += v[i] * dt;
-      w[i] += t[i] * (dt / I[i]);
+    for (std::size_t i = 0; i < p.n; ++i) {
+      p.v[i] += p.acceleration(i) * dt;
+      p.x[i] += p.v[i] * dt;
+      p.w[i] += p.t[i] * (dt / p.I[i]);
     }
   }
 };

@@ -5,6 +5,8 @@
 // with a_i = F_i / m_coll,i + a_species(i); angular velocity the same way with
 // T / I. Exact for constant acceleration; global error O(dt^2).
 // Reference: Swope, Andersen, Berens, Wilson, J. Chem. Phys. 76, 637 (1982).
+#include <type_traits>
+
 #include <granflow/plugin.hpp>
 
 using namespace granflow;
@@ -18,31 +20,19 @@ class VelocityVerlet final : public Component {
   VelocityVerlet(const Parameters&, const BuildContext&) {}
 
   void run(Stage stage, RunContext& ctx) override {
-    auto& P = ctx.state.particles;
-    const Vec3* acc = ctx.state.species_acceleration.data();
-    const double h = 0.5 * ctx.dt;
-    Vec3* x = P.position();
-    Vec3* v = P.velocity();
-    Vec3* w = P.angular_velocity();
-    const Vec3* f = P.force();
-    const Vec3* t = P.torque();
-    const double* m = P.mass_collision();
-    const double* I = P.inertia();
-    const std::int32_t* s = P.species();
-    const std::size_t n = P.size();
-    if (stage == Stage::initial_integrate) {
-      const double dt = ctx.dt;
-      for (std::size_t i = 0; i < n; ++i) {
-        v[i] += (f[i] / m[i] + acc[s[i]]) * h;
-        x[i] += v[i] * dt;
-        w[i] += t[i] * (h / I[i]);
+    const IntegrationView p(ctx.state);
+    const double h = 0.5 * ctx.dt, dt = ctx.dt;
+    // One pass: the drift joins the first half kick; the second half kick
+    // does not touch the positions at all.
+    auto pass = [&](auto with_drift) {
+      for (std::size_t i = 0; i < p.n; ++i) {
+        p.v[i] += p.acceleration(i) * h;
+        p.w[i] += p.t[i] * (h / p.I[i]);
+        if constexpr (decltype(with_drift)::value) p.x[i] += p.v[i] * dt;
       }
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        v[i] += (f[i] / m[i] + acc[s[i]]) * h;
-        w[i] += t[i] * (h / I[i]);
-      }
-    }
+    };
+    if (stage == Stage::initial_integrate) pass(std::true_type{});
+    else pass(std::false_type{});
   }
 };
 
