@@ -20,6 +20,7 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
   for (auto& c : r.components) {
     BuildContext b{c.instance, c.info->name, state_.species, settings_};
     scheduler_.add({c.instance, c.info->name, instantiate(*c.info, c.params, b), c.info->stages, c.every});
+    if (c.info->family == "integrator" && (c.info->stages & bit(Stage::initial_integrate))) positions_lead_ = true;
   }
   time_ = settings_.start_time;
 }
@@ -52,6 +53,22 @@ void Simulation::prepare_output_dir() {
   if (!f) throw RunError("cannot write " + (out / "scenario.resolved.yaml").string());
 }
 
+void Simulation::update_neighbors() {
+  if (!state_.neighbors.enabled()) return;
+  scheduler_.run_core("neighbour list", Stage::pre_force, [&] {
+    auto& P = state_.particles;
+    if (!state_.neighbors.needs_rebuild(P)) return;
+    state_.neighbors.build(P);
+    // Carry each surviving contact's history to its new slot.
+    const auto* a = state_.neighbors.first();
+    const auto* b = state_.neighbors.second();
+    const std::int64_t* id = P.id();
+    keys_.resize(state_.neighbors.size());
+    for (std::size_t k = 0; k < keys_.size(); ++k) keys_[k] = ContactHistory::make_key(id[a[k]], id[b[k]]);
+    state_.contact_history.remap(keys_);
+  });
+}
+
 void Simulation::clear_forces() {
   scheduler_.run_core("clear forces", Stage::pre_force, [&] {
     auto& P = state_.particles;
@@ -64,6 +81,7 @@ void Simulation::clear_forces() {
 void Simulation::initial_forces() {
   RunContext ctx = context();
   clear_forces();
+  update_neighbors();
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
@@ -80,10 +98,15 @@ void Simulation::setup_only() {
 void Simulation::step_once() {
   RunContext ctx = context();
   scheduler_.run_stage(Stage::initial_integrate, ctx, step_);
+  // Forces are evaluated at the time the positions have reached: t_{n+1}
+  // after a split integrator's drift, t_n otherwise.
+  if (positions_lead_) ctx.time = settings_.start_time + static_cast<double>(step_ + 1) * settings_.time_step;
   clear_forces();
+  update_neighbors();
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
+  ctx.time = time_;
   scheduler_.run_stage(Stage::integrate, ctx, step_);
   // The clock advances: later stages see the state at t_{n+1}.
   const std::int64_t index = step_;
@@ -102,9 +125,11 @@ void Simulation::advance(std::int64_t steps) {
 }
 
 fs::path Simulation::run() {
-  prepare_output_dir();
   auto t0 = std::chrono::steady_clock::now();
+  // Setup and the first force evaluation may still reject the scene (their
+  // checks need the inserted particles and the walls): before any file exists.
   setup_only();
+  prepare_output_dir();
   {
     // Output at t0 (completed steps = 0), then every step as due.
     RunContext ctx = context();

@@ -25,7 +25,10 @@ std::vector<std::string> SpeciesTable::names() const {
 }
 
 int SpeciesTable::require(const Parameters& p, const std::string& param) const {
-  const std::string& name = p.string(param);
+  return require(p, param, p.string(param));
+}
+
+int SpeciesTable::require(const Parameters& p, const std::string& param, const std::string& name) const {
   const int s = find(name);
   if (s >= 0) return s;
   std::string hint = did_you_mean(name, names());
@@ -119,6 +122,23 @@ std::size_t State::add_particle(int s, double radius, const Vec3& x, const Vec3&
   // Solid sphere: I = 2/5 m r^2, with the mass collisions see.
   particles.inertia()[i] = 0.4 * particles.mass_collision()[i] * radius * radius;
   return i;
+}
+
+std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
+  std::vector<Wall> w;
+  const char* axis = "xyz";
+  for (int d = 0; d < 3; ++d) {
+    Wall a, b;
+    a.name = std::string(1, axis[d]) + "_lo";
+    b.name = std::string(1, axis[d]) + "_hi";
+    a.point = lo;
+    b.point = hi;
+    a.normal = Vec3::Unit(d);
+    b.normal = -Vec3::Unit(d);
+    w.push_back(a);
+    w.push_back(b);
+  }
+  return w;
 }
 
 // ---- contact history -----------------------------------------------------------

@@ -40,6 +40,7 @@ class Simulation {
  private:
   void prepare_output_dir();
   void clear_forces();
+  void update_neighbors();
   void initial_forces();
   void step_once();
   RunContext context();
@@ -55,6 +56,8 @@ class Simulation {
   double time_ = 0;
   std::int64_t step_ = 0;
   bool set_up_ = false;
+  bool positions_lead_ = false;  // a split integrator drifts before the forces
+  std::vector<ContactHistory::Key> keys_;
 };
 
 }  // namespace granflow

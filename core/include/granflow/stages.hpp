@@ -14,6 +14,12 @@
 //   output            writers
 //   finish            once, after the last step
 //
+// Time seen by a stage: t_n up to and including `integrate`, except that
+// pre_force, force and post_force see t_{n+1} when the integrator drifts the
+// positions in initial_integrate (velocity Verlet): forces are evaluated at
+// the time the positions belong to (a moving wall must be where the particles
+// meet it). After the clock advances, stages see t_{n+1}.
+//
 // A component's rate `every: N` means: stages before the clock advances run
 // when the step index n is a multiple of N; stages after it run when the
 // number of completed steps n+1 is a multiple of N.

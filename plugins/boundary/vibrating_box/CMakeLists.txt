@@ -1,0 +1,1 @@
+granflow_add_plugin(vibrating_box vibrating_box.cpp)

@@ -1,0 +1,1 @@
+granflow_add_plugin(linear_spring_dashpot linear_spring_dashpot.cpp)
