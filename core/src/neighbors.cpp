@@ -10,6 +10,11 @@ void NeighborList::request(double skin) {
   skin_ = std::max(skin_, skin);
 }
 
+void NeighborList::request_relative(double fraction) {
+  if (!(fraction > 0)) throw std::logic_error("neighbour skin fraction must be > 0");
+  fraction_ = std::max(fraction_, fraction);
+}
+
 bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   if (x_at_build_.size() != p.size() || builds_ == 0) return true;
   const double limit2 = 0.25 * skin_ * skin_;
@@ -23,6 +28,16 @@ void NeighborList::build(const ParticleArrays& p) {
   const std::size_t n = p.size();
   const Vec3* x = p.position();
   const double* r = p.radius();
+  if (fraction_ > 0 && builds_ == 0) {
+    double rmax = 0;
+    for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, r[i]);
+    if (rmax > 0) skin_ = std::max(skin_, fraction_ * 2 * rmax);
+  }
+  if (!(skin_ > 0)) {  // relative skin and no particles yet: nothing to list, size it later
+    first_.clear();
+    second_.clear();
+    return;
+  }
   first_.clear();
   second_.clear();
   x_at_build_.assign(x, x + n);

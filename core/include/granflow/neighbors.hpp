@@ -19,7 +19,10 @@ class NeighborList {
  public:
   // Enables the list with a skin; a larger request wins (several contact laws).
   void request(double skin);
-  bool enabled() const { return skin_ > 0; }
+  // Enables the list with a skin of `fraction` times the largest particle
+  // diameter, fixed at the first build (when the particles exist).
+  void request_relative(double fraction);
+  bool enabled() const { return skin_ > 0 || fraction_ > 0; }
   double skin() const { return skin_; }
 
   // True when some particle has moved more than skin/2 since the last build
@@ -34,7 +37,7 @@ class NeighborList {
   std::int64_t builds() const { return builds_; }
 
  private:
-  double skin_ = 0;
+  double skin_ = 0, fraction_ = 0;
   std::vector<std::uint32_t> first_, second_;
   std::vector<Vec3> x_at_build_;
   std::vector<std::uint32_t> cell_start_, cell_items_;

@@ -1,0 +1,89 @@
+// Contact parameters per species pair and per wall, as every contact law
+// takes them: the law's own values, overridden for listed species pairs
+//     pairs: [{species: [bronze, glass], restitution: 0.4}, ...]
+// and for listed walls
+//     walls: [{walls: [y_lo, y_hi], friction: 0}, ...]
+// `Input` is the law's raw parameter set; read(block, base) returns `base`
+// with the block's given values applied; make(input) turns it into the
+// coefficients the force loop uses.
+#pragma once
+#include <algorithm>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granflow/parameters.hpp"
+#include "granflow/state.hpp"
+
+namespace granflow {
+
+// Adds the `pairs` and `walls` lists to a law's schema; `overrides` declares
+// the parameters a pair or wall may set (all optional).
+inline void add_pair_and_wall_lists(ParamSchema& schema, const ParamSchema& overrides) {
+  ParamSchema pair = overrides;
+  pair.set_doc("Parameters that differ for one species pair; unset ones are the law's own.");
+  pair.list("species", ParamType::String).make_required().items(2, 2).describe("the two species, e.g. [bronze, glass]");
+  schema.list_of_blocks("pairs", pair).describe("per species pair parameters");
+  ParamSchema wall = overrides;
+  wall.set_doc("Parameters that differ for some walls; unset ones are the law's own.");
+  wall.list("walls", ParamType::String).make_required().items(1).describe("wall names, e.g. [y_lo, y_hi]");
+  schema.list_of_blocks("walls", wall).describe("per wall parameters (walls not listed use the law's own)");
+}
+
+template <class Input, class Coef>
+class ContactTable {
+ public:
+  using Read = std::function<Input(const Parameters&, const Input&)>;
+  using Make = std::function<Coef(const Input&)>;
+
+  ContactTable(const Parameters& p, const SpeciesTable& species, Input base, Read read, Make make)
+      : params_(p), base_(std::move(base)), read_(std::move(read)), make_(std::move(make)),
+        ns_(static_cast<std::size_t>(species.size())) {
+    pair_.assign(ns_ * ns_, make_(base_));
+    if (!p.has("pairs")) return;
+    for (const auto& item : p.blocks("pairs")) {
+      const auto& names = item.strings("species");
+      const auto a = static_cast<std::size_t>(species.require(item, "species", names[0]));
+      const auto b = static_cast<std::size_t>(species.require(item, "species", names[1]));
+      const Coef c = make_(read_(item, base_));
+      pair_[a * ns_ + b] = c;
+      pair_[b * ns_ + a] = c;
+    }
+  }
+
+  const Input& base() const { return base_; }
+  const Coef& pair(int si, int sj) const { return pair_[static_cast<std::size_t>(si) * ns_ + static_cast<std::size_t>(sj)]; }
+  const Coef& wall(std::size_t k) const { return wall_[k]; }
+  std::size_t species_count() const { return ns_; }
+
+  // Once the walls exist (a boundary component made them at setup).
+  bool walls_resolved(const std::vector<Wall>& walls) const { return wall_.size() == walls.size(); }
+  void resolve_walls(const std::vector<Wall>& walls) {
+    wall_.assign(walls.size(), make_(base_));
+    std::vector<std::string> names;
+    for (const auto& w : walls) names.push_back(w.name);
+    if (!params_.has("walls")) return;
+    for (const auto& item : params_.blocks("walls")) {
+      const Coef c = make_(read_(item, base_));
+      for (const auto& n : item.strings("walls")) {
+        auto it = std::find(names.begin(), names.end(), n);
+        if (it == names.end()) {
+          std::string hint = did_you_mean(n, names);
+          throw item.error("walls", "no wall named '" + n + "'" + (hint.empty() ? "" : "; " + hint) + " (walls: " +
+                                        (names.empty() ? std::string("none; add a box component") : join(names)) + ")");
+        }
+        wall_[static_cast<std::size_t>(it - names.begin())] = c;
+      }
+    }
+  }
+
+ private:
+  Parameters params_;
+  Input base_;
+  Read read_;
+  Make make_;
+  std::size_t ns_;
+  std::vector<Coef> pair_, wall_;
+};
+
+}  // namespace granflow
