@@ -28,7 +28,7 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
 Simulation::~Simulation() = default;
 
 RunContext Simulation::context() {
-  return RunContext{state_, settings_, time_, settings_.time_step, step_, rng_, options_.quiet};
+  return RunContext{state_, settings_, time_, time_, settings_.time_step, step_, rng_, options_.quiet};
 }
 
 void Simulation::prepare_output_dir() {
@@ -100,19 +100,22 @@ void Simulation::step_once() {
   scheduler_.run_stage(Stage::initial_integrate, ctx, step_);
   // Forces are evaluated at the time the positions have reached: t_{n+1}
   // after a split integrator's drift, t_n otherwise.
-  if (positions_lead_) ctx.time = settings_.start_time + static_cast<double>(step_ + 1) * settings_.time_step;
+  if (positions_lead_) {
+    ctx.time = settings_.start_time + static_cast<double>(step_ + 1) * settings_.time_step;
+    ctx.velocity_time = ctx.time - 0.5 * settings_.time_step;
+  }
   clear_forces();
   update_neighbors();
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
-  ctx.time = time_;
+  ctx.time = ctx.velocity_time = time_;
   scheduler_.run_stage(Stage::integrate, ctx, step_);
   // The clock advances: later stages see the state at t_{n+1}.
   const std::int64_t index = step_;
   ++step_;
   time_ = settings_.start_time + static_cast<double>(step_) * settings_.time_step;
-  ctx.time = time_;
+  ctx.time = ctx.velocity_time = time_;
   ctx.step = step_;
   scheduler_.run_stage(Stage::gas_step, ctx, index);
   scheduler_.run_stage(Stage::post_step, ctx, index);

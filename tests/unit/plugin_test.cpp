@@ -110,7 +110,7 @@ TEST(Plugins, LibraryStaysLoadedWhileAComponentFromItLives) {
   st.species_acceleration.assign(1, Vec3::Zero());
   st.add_particle(0, 1e-3, Vec3(0.5, 0, 0));
   std::mt19937_64 rng(1);
-  RunContext ctx{st, settings, 0, 1e-3, 0, rng};
+  RunContext ctx{st, settings, 0, 0, 1e-3, 0, rng};
   spring->run(Stage::force, ctx);  // its code is still mapped
   EXPECT_DOUBLE_EQ(st.particles.force()[0].x(), -1.0);
   spring.reset();

@@ -27,6 +27,12 @@ struct RunContext {
   State& state;
   const RunSettings& settings;
   double time = 0;         // see stages.hpp for which time a stage sees
+  // The time the particle velocities belong to. Equal to `time`, except in
+  // pre_force..post_force after a split integrator's drift: velocity Verlet
+  // evaluates forces with x_{n+1} and v_{n+1/2}, so a moving wall's velocity
+  // must be taken at t_{n+1/2} (else a dashpot sees a spurious relative
+  // velocity a dt / 2 and glues particles to an accelerating wall).
+  double velocity_time = 0;
   double dt = 0;           // the particle time step
   std::int64_t step = 0;   // completed steps so far
   std::mt19937_64& rng;    // the run's seeded generator

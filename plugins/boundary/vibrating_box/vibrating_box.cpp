@@ -3,7 +3,8 @@
 // (SPEC §5). Given either the amplitude A or the dimensionless peak
 // acceleration Gamma = A (2 pi f)^2 / g (SPEC §1). The walls' velocity enters
 // the contact forces (normal on the top and bottom, tangential on the sides).
-// The walls are placed at the time the forces are evaluated (see stages.hpp).
+// The walls are placed at the time the forces are evaluated, and their
+// velocity taken at the time of the particle velocities (see component.hpp).
 #include <cmath>
 
 #include <granflow/plugin.hpp>
@@ -45,9 +46,10 @@ class VibratingBox final : public Component {
       base_.clear();
       for (const auto& w : ctx.state.walls) base_.push_back(w.point);
     }
-    const double arg = omega_ * ctx.time + phase_;
-    const Vec3 offset(0, 0, amplitude_ * std::sin(arg));
-    const Vec3 velocity(0, 0, amplitude_ * omega_ * std::cos(arg));
+    // Position at the time of the particles' positions, velocity at the time
+    // of their velocities (they differ by dt/2 under velocity Verlet).
+    const Vec3 offset(0, 0, amplitude_ * std::sin(omega_ * ctx.time + phase_));
+    const Vec3 velocity(0, 0, amplitude_ * omega_ * std::cos(omega_ * ctx.velocity_time + phase_));
     for (std::size_t k = 0; k < base_.size(); ++k) {
       ctx.state.walls[k].point = base_[k] + offset;
       ctx.state.walls[k].velocity = velocity;

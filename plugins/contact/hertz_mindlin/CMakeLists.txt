@@ -1,0 +1,1 @@
+granflow_add_plugin(hertz_mindlin hertz_mindlin.cpp)

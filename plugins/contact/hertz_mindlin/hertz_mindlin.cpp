@@ -1,0 +1,110 @@
+// Hertz normal and Mindlin (no-slip) tangential contact with Coulomb friction
+// and the damping of Tsuji et al. (Powder Technol. 71, 239, 1992) in the form
+// of Di Renzo and Di Maio (Chem. Eng. Sci. 59, 525, 2004), as LIGGGHTS'
+// hertz/mindlin uses it. Same interface as linear_spring_dashpot, so a scene
+// swaps the law by changing its `type` and giving the material instead of springs.
+//
+// For two spheres of the same material (Young's modulus E, Poisson ratio nu):
+//     E* = E / (2 (1 - nu^2)),   G* = E / (4 (2 - nu)(1 + nu)),
+//     R* = r_i r_j / (r_i + r_j), m* = m_i m_j / (m_i + m_j)
+// and for a particle on a wall of the same material R* = r_i, m* = m_i.
+//     S_n = 2 E* sqrt(R* delta),   S_t = 8 G* sqrt(R* delta)
+//     F_n = (4/3) E* sqrt(R*) delta^(3/2) - gamma_n v_n,   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)
+//     k_t = S_t,                                           eta_t   = -2 sqrt(5/6) beta sqrt(S_t m*)
+//     beta = ln e / sqrt(ln^2 e + pi^2)
+// with the tangential spring history and Coulomb truncation of
+// granflow/contact_loop.hpp. The elastic (e = 1) contact lasts
+//     t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5)
+// for an impact at normal speed v (Johnson, Contact Mechanics, 1985, §11.4).
+#include <cmath>
+
+#include <granflow/contact_loop.hpp>
+#include <granflow/contact_table.hpp>
+#include <granflow/plugin.hpp>
+
+using namespace granflow;
+
+namespace {
+
+struct MaterialInput {
+  double E = 0, nu = 0, e = 1, mu = 0;
+};
+struct Material {
+  double e_star = 0, g_star = 0, beta = 0, mu = 0;
+};
+
+Material make_material(const MaterialInput& in) {
+  const double le = std::log(in.e);
+  return {in.E / (2 * (1 - in.nu * in.nu)), in.E / (4 * (2 - in.nu) * (1 + in.nu)),
+          le / std::sqrt(le * le + M_PI * M_PI), in.mu};
+}
+
+MaterialInput read(const Parameters& p, const MaterialInput& base) {
+  MaterialInput in = base;
+  if (p.has("young_modulus")) in.E = p.number("young_modulus");
+  if (p.has("poisson_ratio")) in.nu = p.number("poisson_ratio");
+  if (p.has("restitution")) in.e = p.number("restitution");
+  if (p.has("friction")) in.mu = p.number("friction");
+  return in;
+}
+
+ParamSchema overrides() {
+  ParamSchema s;
+  s.number("young_modulus", "Pa").above(0).describe("Young's modulus E");
+  s.number("poisson_ratio").at_least(0).below(0.5).describe("Poisson ratio nu");
+  s.number("restitution").above(0).at_most(1).describe("normal restitution e");
+  s.number("friction").at_least(0).describe("Coulomb friction coefficient mu");
+  return s;
+}
+
+class HertzMindlin final : public Component {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s("Hertz-Mindlin contacts (Tsuji damping) with tangential history and Coulomb sliding.");
+    s.number("young_modulus", "Pa").make_required().above(0).describe("Young's modulus E");
+    s.number("poisson_ratio").make_required().at_least(0).below(0.5).describe("Poisson ratio nu");
+    s.number("restitution").make_required().above(0).at_most(1).describe("normal restitution e (sets the damping)");
+    s.number("friction").default_number(0).at_least(0).describe("Coulomb friction coefficient mu");
+    s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
+    add_pair_and_wall_lists(s, overrides());
+    return s;
+  }
+  static StageMask stages() { return bit(Stage::setup) | bit(Stage::force); }
+
+  HertzMindlin(const Parameters& p, const BuildContext& b)
+      : params_(p), table_(p, b.species, read(p, MaterialInput{}), read, make_material) {}
+
+  void run(Stage stage, RunContext& ctx) override {
+    State& st = ctx.state;
+    if (stage == Stage::setup) {
+      request_neighbors(st, params_);
+      return;
+    }
+    if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
+    apply_pair_contacts(st, ctx.dt, *this);
+    apply_wall_contacts(st, ctx.dt, *this);
+  }
+
+  ContactCoefficients pair(int si, int sj, const ContactKinematics& c) const { return coefficients(table_.pair(si, sj), c); }
+  ContactCoefficients wall(std::size_t k, int, const ContactKinematics& c) const { return coefficients(table_.wall(k), c); }
+
+ private:
+  static ContactCoefficients coefficients(const Material& m, const ContactKinematics& c) {
+    constexpr double k56 = 1.8257418583505538;  // 2 sqrt(5/6)
+    const double root = std::sqrt(c.r_eff * c.delta);
+    const double sn = 2 * m.e_star * root, st = 8 * m.g_star * root;
+    const double fn = (4.0 / 3.0) * m.e_star * root * c.delta + k56 * m.beta * std::sqrt(sn * c.m_eff) * c.vn;
+    return {fn, st, -k56 * m.beta * std::sqrt(st * c.m_eff), m.mu};
+  }
+
+  Parameters params_;
+  ContactTable<MaterialInput, Material> table_;
+};
+
+void register_components(Registrar& r) {
+  r.add<HertzMindlin>("hertz_mindlin", "contact", "Hertz-Mindlin with Tsuji damping, tangential history and Coulomb friction");
+}
+
+}  // namespace
+
+GRANFLOW_PLUGIN("hertz_mindlin", "1.0.0", "Hertz-Mindlin contact law", register_components)
