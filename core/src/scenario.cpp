@@ -133,6 +133,9 @@ const ParamSchema& simulation_schema() {
     p.integer("seed").default_integer(1).at_least(0).at_most(9.0e15).describe("seed of the run's random generator (recorded in outputs)");
     p.string("output").default_string("").describe("output folder (default: runs/<scenario name>), relative to the working directory");
     p.boolean("overwrite").default_bool(false).describe("allow writing into an output folder that already holds a run");
+    p.number("step_fraction").default_number(0.25).above(0).at_most(1).describe(
+        "time-step guard: time_step may be at most this fraction of the shortest contact time of the lightest pair");
+    p.boolean("allow_large_time_step").default_bool(false).describe("run even when the time-step guard refuses (prints a warning)");
     return p;
   }();
   return s;
@@ -243,6 +246,9 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   std::string out = sim.string("output");
   st.output_dir = out.empty() ? fs::path("runs") / sc.file.stem() : fs::path(out);
   r.overwrite = sim.flag("overwrite");
+  st.step_fraction = sim.number("step_fraction");
+  st.allow_large_time_step = sim.flag("allow_large_time_step");
+  r.time_step_location = sim.location("time_step");
   r.output_location = sim.location("output");
 
   // Species.

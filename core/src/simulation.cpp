@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions options)
     : settings_(r.settings), options_(std::move(options)), overwrite_(r.overwrite || options_.overwrite),
-      output_location_(r.output_location), rng_(r.settings.seed) {
+      output_location_(r.output_location), time_step_location_(r.time_step_location), rng_(r.settings.seed) {
   scenario_text_ = to_yaml(scenario.root);
   if (!options_.output_override.empty()) settings_.output_dir = options_.output_override;
   state_.species = r.species;
@@ -53,6 +53,23 @@ void Simulation::prepare_output_dir() {
   if (!f) throw RunError("cannot write " + (out / "scenario.resolved.yaml").string());
 }
 
+void Simulation::check_time_step() {
+  const double dt = settings_.time_step, fraction = settings_.step_fraction;
+  for (const auto& e : scheduler_.entries()) {
+    auto limit = e.component->step_limit(state_);
+    if (!limit || !(limit->contact_time > 0)) continue;
+    const double max_dt = fraction * limit->contact_time;
+    if (dt <= max_dt) continue;
+    const std::string msg = "time step " + number_text(dt) + " s exceeds the limit " + number_text(max_dt) + " s = " +
+                            number_text(fraction) + " x the contact time " + number_text(limit->contact_time) +
+                            " s of " + limit->detail + " in component '" + e.instance + "' (" + e.type + ")";
+    if (!settings_.allow_large_time_step)
+      throw InputError(time_step_location_, msg + "; lower time_step, or set simulation: allow_large_time_step: true "
+                                                  "to run anyway", "", "time_step");
+    if (!options_.quiet) std::cerr << "granflow: warning: " << msg << " (allowed by allow_large_time_step)\n";
+  }
+}
+
 void Simulation::update_neighbors() {
   if (!state_.neighbors.enabled()) return;
   scheduler_.run_core("neighbour list", Stage::pre_force, [&] {
@@ -91,7 +108,8 @@ void Simulation::setup_only() {
   if (set_up_) return;
   RunContext ctx = context();
   scheduler_.run_stage(Stage::setup, ctx, 0);
-  initial_forces();
+  initial_forces();  // (the contact laws learn the walls here)
+  check_time_step();
   set_up_ = true;
 }
 

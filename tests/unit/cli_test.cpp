@@ -131,3 +131,14 @@ TEST(Cli, ScenarioReferenceInDocsIsCurrent) {
       << "docs/scenario-reference.md is stale: regenerate it with "
          "build/bin/granflow reference --output docs/scenario-reference.md";
 }
+
+TEST(Cli, TimeStepGuardCanBeOverriddenExplicitlyAndThenWarns) {
+  TempDir d;
+  std::string scene = gftest::read_file(gftest::source_dir() / "tests/data/bad/time_step_too_large.yaml");
+  scene.replace(scene.find("output: never-created}"), 22, "output: out, allow_large_time_step: true}");
+  const fs::path file = d.write("allowed.yaml", scene);
+  CliResult r = run_cli("run '" + file.string() + "'", d.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("granflow: warning: time step 6e-06 s exceeds the limit"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(allowed by allow_large_time_step)"), std::string::npos) << r.err;
+}

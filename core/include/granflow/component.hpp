@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -15,6 +16,10 @@ namespace granflow {
 
 struct RunSettings {
   double time_step = 0;
+  // The guard refuses time_step > step_fraction * (shortest contact time);
+  // allow_large_time_step turns the refusal into a warning.
+  double step_fraction = 0.25;
+  bool allow_large_time_step = false;
   double start_time = 0;
   double end_time = 0;
   std::int64_t steps = 0;
@@ -48,11 +53,20 @@ struct BuildContext {
   const RunSettings& settings;
 };
 
+// The shortest contact time a component's model allows with the particles
+// present, for the time-step guard: dt must stay below a fraction of it.
+struct StepLimit {
+  double contact_time = 0;  // [s]
+  std::string detail;       // what sets it, e.g. "glass-glass, k_n = 20 N/m, m_eff = 1.8e-10 kg"
+};
+
 class Component {
  public:
   virtual ~Component() = default;
   // Called for each declared stage when the component is due (setup and finish once).
   virtual void run(Stage stage, RunContext& ctx) = 0;
+  // Asked once after setup (particles and walls exist); nothing by default.
+  virtual std::optional<StepLimit> step_limit(const State&) const { return std::nullopt; }
 };
 
 }  // namespace granflow

@@ -46,6 +46,23 @@ inline void request_neighbors(State& st, const Parameters& p) {
   if (st.contact_history.width() < 3) st.contact_history.set_width(3);
 }
 
+// The lightest collisional mass and the smallest radius of each species
+// present (infinity where a species has no particle), for step limits.
+struct SpeciesExtremes {
+  std::vector<double> lightest, smallest;
+};
+inline SpeciesExtremes species_extremes(const State& st) {
+  const auto n = static_cast<std::size_t>(st.species.size());
+  SpeciesExtremes e{std::vector<double>(n, INFINITY), std::vector<double>(n, INFINITY)};
+  const auto& P = st.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto s = static_cast<std::size_t>(P.species()[i]);
+    e.lightest[s] = std::min(e.lightest[s], P.mass_collision()[i]);
+    e.smallest[s] = std::min(e.smallest[s], P.radius()[i]);
+  }
+  return e;
+}
+
 // Updates the spring history h[0..2] and returns F_t.
 inline Vec3 tangential_force(const ContactCoefficients& c, const Vec3& n, const Vec3& vt, double dt, double* h) {
   if (c.mu == 0) {

@@ -58,6 +58,7 @@ struct ResolvedScenario {
   std::vector<ComponentSpec> components;  // in scenario order
   bool overwrite = false;
   SourceLocation output_location;
+  SourceLocation time_step_location;
 };
 
 // Loads the plugins the scenario asks for and validates every section and

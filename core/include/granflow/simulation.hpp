@@ -40,6 +40,7 @@ class Simulation {
  private:
   void prepare_output_dir();
   void clear_forces();
+  void check_time_step();
   void update_neighbors();
   void initial_forces();
   void step_once();
@@ -49,7 +50,7 @@ class Simulation {
   RunSettings settings_;
   RunOptions options_;
   bool overwrite_ = false;
-  SourceLocation output_location_;
+  SourceLocation output_location_, time_step_location_;
   State state_;
   Scheduler scheduler_;
   std::mt19937_64 rng_;

@@ -31,12 +31,13 @@ struct MaterialInput {
 };
 struct Material {
   double e_star = 0, g_star = 0, beta = 0, mu = 0;
+  double E = 0, nu = 0;  // as given, for the time-step guard
 };
 
 Material make_material(const MaterialInput& in) {
   const double le = std::log(in.e);
   return {in.E / (2 * (1 - in.nu * in.nu)), in.E / (4 * (2 - in.nu) * (1 + in.nu)),
-          le / std::sqrt(le * le + M_PI * M_PI), in.mu};
+          le / std::sqrt(le * le + M_PI * M_PI), in.mu, in.E, in.nu};
 }
 
 MaterialInput read(const Parameters& p, const MaterialInput& base) {
@@ -83,6 +84,26 @@ class HertzMindlin final : public Component {
     if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
     apply_pair_contacts(st, ctx.dt, *this);
     apply_wall_contacts(st, ctx.dt, *this);
+  }
+
+  // Hertz contact time depends on the impact speed; the guard uses the
+  // Rayleigh time of the smallest particle, the usual bound for Hertz DEM:
+  //     t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766),  G = E / (2 (1 + nu))
+  // (Li, Xu and Thornton, Powder Technol. 160, 219, 2005).
+  std::optional<StepLimit> step_limit(const State& st) const override {
+    const auto ex = species_extremes(st);
+    std::optional<StepLimit> best;
+    for (int a = 0; a < static_cast<int>(table_.species_count()); ++a) {
+      const double r = ex.smallest[static_cast<std::size_t>(a)];
+      if (!std::isfinite(r)) continue;
+      const Material& m = table_.pair(a, a);
+      const double rho = st.species[a].density_collision, G = m.E / (2 * (1 + m.nu));
+      const double t = M_PI * r * std::sqrt(rho / G) / (0.1631 * m.nu + 0.8766);
+      if (!best || t < best->contact_time)
+        best = StepLimit{t, "the Rayleigh time of the smallest " + st.species[a].name + " particle (r = " + number_text(r) +
+                                " m, E = " + number_text(m.E) + " Pa, nu = " + number_text(m.nu) + ")"};
+    }
+    return best;
   }
 
   ContactCoefficients pair(int si, int sj, const ContactKinematics& c) const { return coefficients(table_.pair(si, sj), c); }
