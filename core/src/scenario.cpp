@@ -117,7 +117,8 @@ Scenario load_scenario_text(const std::string& text, const std::string& name, co
   Loader l;
   Scenario s;
   s.file = base_dir / name;
-  s.root = l.load_node(parse_yaml_text(text, name), base_dir / name);
+  // Locations name base_dir/name, so that paths in the scene resolve against base_dir.
+  s.root = l.load_node(parse_yaml_text(text, (base_dir / name).string()), base_dir / name);
   s.files = l.files;
   return s;
 }

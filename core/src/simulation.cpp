@@ -1,6 +1,7 @@
 #include "granflow/simulation.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -156,17 +157,28 @@ fs::path Simulation::run() {
     RunContext ctx = context();
     scheduler_.run_stage(Stage::output, ctx, -1);
   }
+  const auto loop_start = std::chrono::steady_clock::now();
   while (step_ < settings_.steps) step_once();
   RunContext ctx = context();
   scheduler_.run_stage(Stage::finish, ctx, step_);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  char perf[256];
+  std::snprintf(perf, sizeof perf,
+                "performance: %zu particles x %lld steps in %.3f s (step loop) = %.4g particle-steps/s; "
+                "%lld neighbour-list builds\n",
+                state_.particles.size(), static_cast<long long>(settings_.steps), loop,
+                loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps) / loop : 0.0,
+                static_cast<long long>(state_.neighbors.builds()));
   std::ofstream f(settings_.output_dir / "timing.txt");
   scheduler_.write_timing_table(f, wall);
+  f << "\n" << perf;
   if (!options_.quiet) {
     std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size()
               << " particles, " << wall << " s wall):\n";
     scheduler_.write_timing_table(std::cout, wall);
   }
+  std::cout << perf;
   return settings_.output_dir;
 }
 

@@ -144,8 +144,10 @@ std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
 // ---- contact history -----------------------------------------------------------
 
 ContactHistory::Key ContactHistory::make_key(std::int64_t a, std::int64_t b) {
+  // Smaller id in the high half: a list ordered by (i, j), i < j, with ids in
+  // index order gives ascending keys, which remap() merges in linear time.
   auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
-  return (hi << 32) | (lo & 0xffffffffu);
+  return (lo << 32) | (hi & 0xffffffffu);
 }
 
 void ContactHistory::set_width(int w) {
@@ -156,17 +158,25 @@ void ContactHistory::set_width(int w) {
 
 std::size_t ContactHistory::remap(const std::vector<Key>& new_keys) {
   const std::size_t w = static_cast<std::size_t>(width_);
-  std::unordered_map<Key, std::size_t> old_slot;
-  old_slot.reserve(keys_.size());
-  for (std::size_t i = 0; i < keys_.size(); ++i) old_slot.emplace(keys_[i], i);
   std::vector<double> fresh(new_keys.size() * w, 0.0);
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < new_keys.size(); ++i) {
-    auto it = old_slot.find(new_keys[i]);
-    if (it == old_slot.end()) continue;
-    std::copy_n(values_.begin() + static_cast<std::ptrdiff_t>(it->second * w), w,
-                fresh.begin() + static_cast<std::ptrdiff_t>(i * w));
+  auto copy = [&](std::size_t from, std::size_t to) {
+    std::copy_n(values_.begin() + static_cast<std::ptrdiff_t>(from * w), w, fresh.begin() + static_cast<std::ptrdiff_t>(to * w));
     ++kept;
+  };
+  if (std::is_sorted(keys_.begin(), keys_.end()) && std::is_sorted(new_keys.begin(), new_keys.end())) {
+    // The usual case: both lists ascending, one merge pass.
+    std::size_t a = 0;
+    for (std::size_t b = 0; b < new_keys.size(); ++b) {
+      while (a < keys_.size() && keys_[a] < new_keys[b]) ++a;
+      if (a < keys_.size() && keys_[a] == new_keys[b]) copy(a, b);
+    }
+  } else {
+    std::unordered_map<Key, std::size_t> old_slot;
+    old_slot.reserve(keys_.size());
+    for (std::size_t i = 0; i < keys_.size(); ++i) old_slot.emplace(keys_[i], i);
+    for (std::size_t i = 0; i < new_keys.size(); ++i)
+      if (auto it = old_slot.find(new_keys[i]); it != old_slot.end()) copy(it->second, i);
   }
   keys_ = new_keys;
   values_.swap(fresh);

@@ -110,7 +110,7 @@ void apply_pair_contacts(State& st, double dt, const Law& law) {
     const Vec3 d = x[i] - x[j];
     const double dist2 = d.squaredNorm(), rs = r[i] + r[j];
     if (dist2 >= rs * rs) {  // not touching: the contact, if any, has ended
-      h[0] = h[1] = h[2] = 0;
+      if (h[0] != 0 || h[1] != 0 || h[2] != 0) h[0] = h[1] = h[2] = 0;  // store only when needed
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -157,7 +157,7 @@ void apply_wall_contacts(State& st, double dt, const Law& law) {
       double* h = st.wall_history.data() + (i * nw + k) * 3;
       const double delta = r[i] - (x[i] - wall.point).dot(wall.normal);
       if (delta <= 0) {
-        h[0] = h[1] = h[2] = 0;
+        if (h[0] != 0 || h[1] != 0 || h[2] != 0) h[0] = h[1] = h[2] = 0;
         continue;
       }
       ContactKinematics c;

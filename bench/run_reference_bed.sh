@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The reference-bed benchmark (issue 3): granflow on bench/reference_bed.yaml
+# and, in the same run, LAMMPS and LIGGGHTS on the same particles
+# (bench/peers/run_peers.sh). Prints particle-steps per second, peak memory,
+# the ratios, and the mean bed height at the end (relative to the box floor)
+# as a check that the codes ran the same physics.
+#   bash bench/run_reference_bed.sh            # 10,000 steps
+#   STEPS=2000 bash bench/run_reference_bed.sh # shorter
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+steps=${STEPS:-10000}
+work=${WORK:-/tmp/granflow-bench}
+mkdir -p "$work"
+bash "$root/tools/build.sh" >/dev/null
+dt=2.08e-6
+end=$(python3 -c "print($steps * $dt)")
+scene="$work/reference_bed.yaml"
+sed "s|end_time: 0.0208 s.*|end_time: $end s|; s|file: ../../shared/bench/bed_settled.data|file: $root/../shared/bench/bed_settled.data|" \
+  "$root/bench/reference_bed.yaml" > "$scene"
+results="$work/results.txt"
+: > "$results"
+
+/usr/bin/time -v "$root/build/bin/granflow" run --quiet --overwrite --output "$work/granflow" "$scene" \
+  > "$work/granflow.log" 2> "$work/granflow.time"
+perf=$(grep '^performance:' "$work/granflow.log")
+pss=$(echo "$perf" | sed -E 's/.*= ([0-9.e+]+) particle-steps\/s.*/\1/')
+rss=$(grep 'Maximum resident set size' "$work/granflow.time" | awk '{print $NF}')
+# Mean height relative to the floor, which is at A sin(w t) at the end.
+zrel=$(python3 - "$work/granflow/series.csv" "$end" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+last = rows[-1]
+t = float(last["time"]); w = 2 * math.pi * 55; A = 11 * 9.81 / w**2
+z = (7500 * float(last["mean_z_bronze"]) + 22500 * float(last["mean_z_glass"])) / 30000
+print(f"{z - A * math.sin(w * t):.6e}")
+PY
+)
+echo "code=granflow threads=1 particles=30000 steps=$steps particle_steps_per_s=$pss peak_rss_kb=$rss mean_z_end=$zrel" | tee -a "$results"
+echo "code=granflow threads=2 not measured: OpenMP is not implemented yet" | tee -a "$results"
+
+if [ -x "$root/bench/peers/run_peers.sh" ] || [ -f "$root/bench/peers/run_peers.sh" ]; then
+  STEPS=$steps bash "$root/bench/peers/run_peers.sh" > "$work/peers.log" 2>&1 || { cat "$work/peers.log"; exit 1; }
+  grep '^peer=' "$work/peers.log" | tee -a "$results"
+fi
+
+python3 - "$results" <<'PY'
+import re, sys
+rows = [dict(kv.split("=", 1) for kv in line.split() if "=" in kv) for line in open(sys.argv[1])]
+gf = next(r for r in rows if r.get("code") == "granflow" and "particle_steps_per_s" in r)
+for r in rows:
+    if "peer" not in r or "particle_steps_per_s" not in r:
+        continue
+    ratio = float(gf["particle_steps_per_s"]) / float(r["particle_steps_per_s"])
+    mem = float(gf["peak_rss_kb"]) / float(r["peak_rss_kb"]) if r.get("peak_rss_kb") else float("nan")
+    print(f"granflow 1 thread / {r['peer']} {r.get('procs', '?')} proc: speed x{ratio:.2f}, peak memory x{mem:.2f}")
+PY

@@ -1,0 +1,99 @@
+// Watchdog: stops a run that has gone wrong, naming the step, the particles
+// and the likely cause, instead of letting it write garbage for hours.
+// Checked every `every` steps (default 100):
+//  - a non-finite position or velocity (NaN or infinity);
+//  - an overlap above max_overlap_fraction of the smaller radius of a pair
+//    (or of the radius at a wall): soft spheres are only meaningful for
+//    overlaps well below the radius;
+//  - kinetic energy growing more than energy_growth times from one check to
+//    the next while above the scale (1/2) M v_scale^2 (M the total collisional
+//    mass): energy appearing without a source, the signature of a time step
+//    too large for the contact stiffness.
+#include <cmath>
+#include <sstream>
+
+#include <granflow/plugin.hpp>
+
+using namespace granflow;
+
+namespace {
+
+class Watchdog final : public Component {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s("Stops the run on NaN, excessive overlap, or kinetic energy growing without a source.");
+    s.number("max_overlap_fraction").default_number(0.25).above(0).at_most(1).describe(
+        "largest overlap allowed, as a fraction of the smaller radius");
+    s.number("energy_growth").default_number(100).above(1).describe(
+        "largest growth factor of the kinetic energy between two checks");
+    s.number("velocity_scale", "m/s").default_number(1).above(0).describe(
+        "energy growth is ignored below (1/2) M v_scale^2");
+    return s;
+  }
+  static StageMask stages() { return bit(Stage::post_step); }
+  static long long default_every() { return 100; }
+
+  Watchdog(const Parameters& p, const BuildContext&)
+      : overlap_(p.number("max_overlap_fraction")), growth_(p.number("energy_growth")), vscale_(p.number("velocity_scale")) {}
+
+  void run(Stage, RunContext& ctx) override {
+    const State& st = ctx.state;
+    const auto& P = st.particles;
+    const std::size_t n = P.size();
+    const Vec3* x = P.position();
+    const Vec3* v = P.velocity();
+    const double* r = P.radius();
+    const double* m = P.mass_collision();
+    const std::int64_t* id = P.id();
+    auto stop = [&](const std::string& what, const std::string& cause) {
+      std::ostringstream s;
+      s << "watchdog stopped the run at step " << ctx.step << " (t = " << number_text(ctx.time) << " s): " << what
+        << ". Likely cause: " << cause;
+      throw RunError(s.str());
+    };
+    double ek = 0, mass = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!x[i].allFinite() || !v[i].allFinite())
+        stop("particle " + std::to_string(id[i]) + " has a non-finite position or velocity",
+             "the time step is too large for the contact stiffness, or particles were inserted overlapping");
+      ek += 0.5 * m[i] * v[i].squaredNorm();
+      mass += m[i];
+    }
+    // Overlaps: candidate pairs and walls.
+    const std::uint32_t* a = st.neighbors.first();
+    const std::uint32_t* b = st.neighbors.second();
+    for (std::size_t k = 0; k < st.neighbors.size(); ++k) {
+      const std::uint32_t i = a[k], j = b[k];
+      const double delta = r[i] + r[j] - (x[i] - x[j]).norm();
+      if (delta > overlap_ * std::min(r[i], r[j]))
+        stop("particles " + std::to_string(id[i]) + " and " + std::to_string(id[j]) + " overlap by " +
+                 number_text(delta / std::min(r[i], r[j])) + " of the smaller radius (limit " + number_text(overlap_) + ")",
+             "the contact stiffness is too low for the impact speeds or loads, or the time step too large");
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& w : st.walls) {
+        const double delta = r[i] - (x[i] - w.point).dot(w.normal);
+        if (delta > overlap_ * r[i])
+          stop("particle " + std::to_string(id[i]) + " overlaps wall " + w.name + " by " + number_text(delta / r[i]) +
+                   " of its radius (limit " + number_text(overlap_) + ")",
+               "the contact stiffness is too low for the impact speeds or loads, or the time step too large");
+      }
+    const double floor = 0.5 * mass * vscale_ * vscale_;
+    if (last_ek_ > 0 && ek > growth_ * last_ek_ && ek > floor)
+      stop("the kinetic energy grew " + number_text(ek / last_ek_) + " times since the last check, to " + number_text(ek) + " J",
+           "energy appearing without a source: a time step too large for the contact stiffness");
+    last_ek_ = ek;
+  }
+
+ private:
+  double overlap_, growth_, vscale_;
+  double last_ek_ = 0;
+};
+
+void register_components(Registrar& r) {
+  r.add<Watchdog>("watchdog", "analysis", "Stops the run on NaN, excessive overlap or energy growth, naming the step and particles");
+}
+
+}  // namespace
+
+GRANFLOW_PLUGIN("watchdog", "1.0.0", "Run watchdog", register_components)

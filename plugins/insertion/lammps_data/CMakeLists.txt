@@ -1,0 +1,1 @@
+granflow_add_plugin(lammps_data lammps_data.cpp)
