@@ -1,0 +1,1 @@
+granflow_add_plugin(random_mixed random_mixed.cpp)
