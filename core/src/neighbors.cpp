@@ -24,6 +24,39 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   return false;
 }
 
+std::vector<std::uint32_t> NeighborList::spatial_order(const ParticleArrays& p) const {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> order(n);
+  if (n == 0) return order;
+  const Vec3* x = p.position();
+  Vec3 lo = x[0], hi = x[0];
+  double rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(x[i]);
+    hi = hi.cwiseMax(x[i]);
+    rmax = std::max(rmax, p.radius()[i]);
+  }
+  double cell = 2 * rmax + std::max(skin_, 0.0);
+  if (!(cell > 0)) cell = 1;
+  const Vec3 extent = hi - lo;
+  auto dims = [&](double c, int d) { return static_cast<std::int64_t>(std::floor(extent[d] / c)) + 1; };
+  while (static_cast<double>(dims(cell, 0)) * static_cast<double>(dims(cell, 1)) * static_cast<double>(dims(cell, 2)) >
+         4.0 * static_cast<double>(n) + 64)
+    cell *= 1.26;
+  const std::int64_t nx = dims(cell, 0), ny = dims(cell, 1), nz = dims(cell, 2);
+  std::vector<std::uint32_t> key(n), start(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto c = [&](int d, std::int64_t m) {
+      return std::clamp<std::int64_t>(static_cast<std::int64_t>((x[i][d] - lo[d]) / cell), 0, m - 1);
+    };
+    key[i] = static_cast<std::uint32_t>((c(2, nz) * ny + c(1, ny)) * nx + c(0, nx));
+    ++start[key[i] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  for (std::size_t i = 0; i < n; ++i) order[start[key[i]]++] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
 void NeighborList::build(const ParticleArrays& p) {
   const std::size_t n = p.size();
   const Vec3* x = p.position();

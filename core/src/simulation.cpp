@@ -76,13 +76,14 @@ void Simulation::update_neighbors() {
   scheduler_.run_core("neighbour list", Stage::pre_force, [&] {
     auto& P = state_.particles;
     if (!state_.neighbors.needs_rebuild(P)) return;
+    // Neighbours close in memory: reorder the particles by cell first.
+    if (settings_.sort_particles) state_.reorder(state_.neighbors.spatial_order(P));
     state_.neighbors.build(P);
     // Carry each surviving contact's history to its new slot.
     const auto* a = state_.neighbors.first();
     const auto* b = state_.neighbors.second();
-    const std::int64_t* id = P.id();
     keys_.resize(state_.neighbors.size());
-    for (std::size_t k = 0; k < keys_.size(); ++k) keys_[k] = ContactHistory::make_key(id[a[k]], id[b[k]]);
+    for (std::size_t k = 0; k < keys_.size(); ++k) keys_[k] = ContactHistory::make_key(a[k], b[k]);
     state_.contact_history.remap(keys_);
   });
 }

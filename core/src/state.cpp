@@ -95,6 +95,16 @@ void ParticleArrays::resize(std::size_t n) {
   n_ = n;
 }
 
+void ParticleArrays::permute(const std::vector<std::uint32_t>& order) {
+  if (order.size() != n_) throw std::logic_error("permute: order has the wrong size");
+  std::vector<unsigned char> tmp;
+  for (auto& f : fields()) {
+    auto* base = static_cast<unsigned char*>(*f.ptr);
+    tmp.assign(base, base + f.elem * n_);
+    for (std::size_t k = 0; k < n_; ++k) std::memcpy(base + k * f.elem, tmp.data() + order[k] * f.elem, f.elem);
+  }
+}
+
 std::vector<std::size_t> ParticleArrays::page_offsets() const {
   auto fs = const_cast<ParticleArrays*>(this)->fields();
   std::vector<std::size_t> r;
@@ -122,6 +132,21 @@ std::size_t State::add_particle(int s, double radius, const Vec3& x, const Vec3&
   // Solid sphere: I = 2/5 m r^2, with the mass collisions see.
   particles.inertia()[i] = 0.4 * particles.mass_collision()[i] * radius * radius;
   return i;
+}
+
+void State::reorder(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = particles.size();
+  std::vector<std::uint32_t> old_to_new(n);
+  for (std::size_t k = 0; k < n; ++k) old_to_new[order[k]] = static_cast<std::uint32_t>(k);
+  particles.permute(order);
+  if (!walls.empty() && wall_history.size() == n * walls.size() * static_cast<std::size_t>(wall_history_width)) {
+    const std::size_t row = walls.size() * static_cast<std::size_t>(wall_history_width);
+    std::vector<double> h(wall_history.size());
+    for (std::size_t k = 0; k < n; ++k)
+      std::copy_n(wall_history.begin() + static_cast<std::ptrdiff_t>(order[k] * row), row, h.begin() + static_cast<std::ptrdiff_t>(k * row));
+    wall_history.swap(h);
+  }
+  contact_history.renumber(old_to_new);
 }
 
 std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
@@ -154,6 +179,22 @@ void ContactHistory::set_width(int w) {
   if (w < 0) throw std::logic_error("history width must be >= 0");
   width_ = w;
   values_.assign(keys_.size() * static_cast<std::size_t>(w), 0.0);
+}
+
+void ContactHistory::renumber(const std::vector<std::uint32_t>& old_to_new) {
+  const std::size_t w = static_cast<std::size_t>(width_);
+  std::vector<Key> keys(keys_.size());
+  for (std::size_t k = 0; k < keys_.size(); ++k)
+    keys[k] = make_key(old_to_new[keys_[k] >> 32], old_to_new[keys_[k] & 0xffffffffu]);
+  std::vector<std::size_t> idx(keys.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  std::vector<double> values(values_.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    keys_[k] = keys[idx[k]];
+    std::copy_n(values_.begin() + static_cast<std::ptrdiff_t>(idx[k] * w), w, values.begin() + static_cast<std::ptrdiff_t>(k * w));
+  }
+  values_.swap(values);
 }
 
 std::size_t ContactHistory::remap(const std::vector<Key>& new_keys) {

@@ -84,3 +84,32 @@ TEST(State, GridFieldsLiveOnALabFixedGrid) {
   EXPECT_EQ(f.components(u), 3);
   EXPECT_THROW(f.add("voidage", 2), std::logic_error);
 }
+
+TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
+  State s;
+  s.species.add({"a", 1000, 1000, 1000, 1000});
+  s.species_acceleration.assign(1, Vec3::Zero());
+  for (int i = 0; i < 4; ++i) s.add_particle(0, 1e-3 * (i + 1), Vec3(i, 0, 0));
+  s.walls = box_walls(Vec3::Zero(), Vec3::Ones());
+  s.wall_history_width = 3;
+  s.wall_history.assign(4 * 6 * 3, 0.0);
+  s.wall_history[(2 * 6 + 4) * 3] = 7.0;  // particle 2, wall z_lo
+  s.contact_history.set_width(1);
+  s.contact_history.remap({ContactHistory::make_key(0, 3), ContactHistory::make_key(1, 2)});
+  s.contact_history.values(0)[0] = 3.0;
+  s.contact_history.values(1)[0] = 12.0;
+  s.reorder({3, 2, 1, 0});  // reverse
+  EXPECT_EQ(s.particles.id()[0], 3);
+  EXPECT_DOUBLE_EQ(s.particles.radius()[1], 3e-3);
+  EXPECT_EQ(s.particles.position()[3], Vec3(0, 0, 0));
+  EXPECT_DOUBLE_EQ(s.wall_history[(1 * 6 + 4) * 3], 7.0);  // followed particle 2, now at 1
+  // (0,3) -> (3,0) = key(0,3); (1,2) -> (2,1) = key(1,2): same keys, values follow.
+  ASSERT_EQ(s.contact_history.size(), 2u);
+  EXPECT_EQ(s.contact_history.keys()[0], ContactHistory::make_key(0, 3));
+  EXPECT_DOUBLE_EQ(s.contact_history.values(0)[0], 3.0);
+  s.reorder({1, 0, 2, 3});  // swap 0 and 1: (0,3) -> (1,3), (1,2) -> (0,2)
+  EXPECT_EQ(s.contact_history.keys()[0], ContactHistory::make_key(0, 2));
+  EXPECT_DOUBLE_EQ(s.contact_history.values(0)[0], 12.0);
+  EXPECT_EQ(s.contact_history.keys()[1], ContactHistory::make_key(1, 3));
+  EXPECT_DOUBLE_EQ(s.contact_history.values(1)[0], 3.0);
+}

@@ -324,3 +324,29 @@ TEST(HertzMindlin, ContactDurationMatchesHertzTheory) {
 TEST(HertzMindlin, DampedRestitutionIsCloseToTheGivenValueAtAnySpeed) {
   for (double v : {0.05, 0.8}) EXPECT_NEAR(hertz_impact(v, 0.6, 1e-8).second, 0.6, 0.03 * 0.6) << "v = " << v;
 }
+
+// Reordering particles by cell at each rebuild (the default) moves them in
+// memory but must not change the physics: followed by id, the particles end
+// where they end without reordering (up to round-off of the summation order,
+// which collisions amplify; over 1000 steps it stays below 1e-12 m here).
+TEST(LinearSpringDashpot, ReorderingParticlesDoesNotChangeThePhysics) {
+  auto run = [](bool sort) {
+    std::string yaml = cloud(0.6, 0.5, 2e-7, 2e-4, "");
+    yaml.replace(yaml.find("seed: 11}"), 9, std::string("seed: 11, sort_particles: ") + (sort ? "true}" : "false}"));
+    auto b = gftest::build(yaml);
+    b->sim->advance(b->sim->settings().steps);
+    const auto& P = b->sim->state().particles;
+    std::vector<Vec3> by_id(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) by_id[static_cast<std::size_t>(P.id()[i])] = P.position()[i];
+    bool moved = false;
+    for (std::size_t i = 0; i < P.size(); ++i) moved = moved || P.id()[i] != static_cast<std::int64_t>(i);
+    return std::make_pair(by_id, moved);
+  };
+  auto [sorted, moved] = run(true);
+  auto [plain, unmoved] = run(false);
+  EXPECT_TRUE(moved);     // the reordering happened
+  EXPECT_FALSE(unmoved);  // and is off when asked
+  double worst = 0;
+  for (std::size_t i = 0; i < sorted.size(); ++i) worst = std::max(worst, (sorted[i] - plain[i]).norm());
+  EXPECT_LT(worst, 1e-12);
+}

@@ -20,6 +20,9 @@ struct RunSettings {
   // allow_large_time_step turns the refusal into a warning.
   double step_fraction = 0.25;
   bool allow_large_time_step = false;
+  // Reorder particles by cell at each neighbour rebuild (memory locality).
+  // Array positions then change; a particle keeps its id.
+  bool sort_particles = true;
   double start_time = 0;
   double end_time = 0;
   std::int64_t steps = 0;

@@ -28,6 +28,9 @@ class NeighborList {
   // True when some particle has moved more than skin/2 since the last build
   // (or the particle count changed, or there has been no build).
   bool needs_rebuild(const ParticleArrays& p) const;
+  // A stable order of the particles by cell (z, then y, then x), for
+  // reordering them so that neighbours are close in memory.
+  std::vector<std::uint32_t> spatial_order(const ParticleArrays& p) const;
   // Builds the candidate list with linked cells.
   void build(const ParticleArrays& p);
 

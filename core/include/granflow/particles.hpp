@@ -26,6 +26,8 @@ class ParticleArrays {
   std::size_t capacity() const { return capacity_; }
   void reserve(std::size_t n);
   void resize(std::size_t n);  // new entries are zeroed
+  // Reorders every field: entry k becomes old entry order[k] (a permutation).
+  void permute(const std::vector<std::uint32_t>& order);
 
   // Typed whole-array access.
   Vec3* position() { return pos_; }

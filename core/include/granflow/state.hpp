@@ -51,8 +51,8 @@ class SpeciesTable {
 // its new slot and drops the contacts that ended.
 class ContactHistory {
  public:
-  using Key = std::uint64_t;  // make_key(id_i, id_j), order-independent
-  static Key make_key(std::int64_t id_a, std::int64_t id_b);
+  using Key = std::uint64_t;  // make_key(index_i, index_j), order-independent
+  static Key make_key(std::int64_t a, std::int64_t b);
 
   void set_width(int values_per_contact);
   int width() const { return width_; }
@@ -63,6 +63,8 @@ class ContactHistory {
 
   // The new contact list; returns how many contacts kept their history.
   std::size_t remap(const std::vector<Key>& new_keys);
+  // The particles were reordered: particle i is now old_to_new[i].
+  void renumber(const std::vector<std::uint32_t>& old_to_new);
 
  private:
   int width_ = 0;
@@ -130,6 +132,10 @@ struct State {
   ContactHistory contact_history;
   std::optional<GridFields> grid;
   std::int64_t next_id = 0;
+
+  // Reorders the particles (entry k becomes old entry order[k]) and everything
+  // indexed by particle: wall history rows and contact history keys.
+  void reorder(const std::vector<std::uint32_t>& order);
 
   // Appends one particle; masses from the species' densities and the radius.
   std::size_t add_particle(int species, double radius, const Vec3& position,
