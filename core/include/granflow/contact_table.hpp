@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/component.hpp"
+#include "granflow/contact_loop.hpp"
 #include "granflow/parameters.hpp"
 #include "granflow/state.hpp"
 
@@ -84,6 +86,43 @@ class ContactTable {
   Make make_;
   std::size_t ns_;
   std::vector<Coef> pair_, wall_;
+};
+
+// The component every contact law is: it enables the neighbour list at setup,
+// learns the walls at its first force call, and runs the shared contact loop
+// with the coefficients of `Law`, which provides
+//     static ContactCoefficients coefficients(const Coef&, const ContactKinematics&)
+// (curiously recurring template: resolved at compile time, no virtual call per pair).
+template <class Law, class Input, class Coef>
+class ContactLaw : public Component {
+ public:
+  ContactLaw(const Parameters& p, const SpeciesTable& species, typename ContactTable<Input, Coef>::Read read,
+             typename ContactTable<Input, Coef>::Make make)
+      : params_(p), table_(p, species, read(p, Input{}), read, make) {}
+
+  static StageMask stages() { return bit(Stage::setup) | bit(Stage::force); }
+
+  void run(Stage stage, RunContext& ctx) override {
+    State& st = ctx.state;
+    if (stage == Stage::setup) {
+      request_neighbors(st, params_);
+      return;
+    }
+    if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
+    apply_pair_contacts(st, ctx.dt, *this);
+    apply_wall_contacts(st, ctx.dt, *this);
+  }
+
+  ContactCoefficients pair(int si, int sj, const ContactKinematics& c) const {
+    return Law::coefficients(table_.pair(si, sj), c);
+  }
+  ContactCoefficients wall(std::size_t k, int, const ContactKinematics& c) const {
+    return Law::coefficients(table_.wall(k), c);
+  }
+
+ protected:
+  Parameters params_;
+  ContactTable<Input, Coef> table_;
 };
 
 }  // namespace granflow

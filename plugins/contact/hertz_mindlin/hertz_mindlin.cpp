@@ -58,7 +58,7 @@ ParamSchema overrides() {
   return s;
 }
 
-class HertzMindlin final : public Component {
+class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Material> {
  public:
   static ParamSchema schema() {
     ParamSchema s("Hertz-Mindlin contacts (Tsuji damping) with tangential history and Coulomb sliding.");
@@ -70,21 +70,8 @@ class HertzMindlin final : public Component {
     add_pair_and_wall_lists(s, overrides());
     return s;
   }
-  static StageMask stages() { return bit(Stage::setup) | bit(Stage::force); }
 
-  HertzMindlin(const Parameters& p, const BuildContext& b)
-      : params_(p), table_(p, b.species, read(p, MaterialInput{}), read, make_material) {}
-
-  void run(Stage stage, RunContext& ctx) override {
-    State& st = ctx.state;
-    if (stage == Stage::setup) {
-      request_neighbors(st, params_);
-      return;
-    }
-    if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
-    apply_pair_contacts(st, ctx.dt, *this);
-    apply_wall_contacts(st, ctx.dt, *this);
-  }
+  HertzMindlin(const Parameters& p, const BuildContext& b) : ContactLaw(p, b.species, read, make_material) {}
 
   // Hertz contact time depends on the impact speed; the guard uses the
   // Rayleigh time of the smallest particle, the usual bound for Hertz DEM:
@@ -106,10 +93,7 @@ class HertzMindlin final : public Component {
     return best;
   }
 
-  ContactCoefficients pair(int si, int sj, const ContactKinematics& c) const { return coefficients(table_.pair(si, sj), c); }
-  ContactCoefficients wall(std::size_t k, int, const ContactKinematics& c) const { return coefficients(table_.wall(k), c); }
-
- private:
+  // The force law per contact (called by the shared loop).
   static ContactCoefficients coefficients(const Material& m, const ContactKinematics& c) {
     constexpr double k56 = 1.8257418583505538;  // 2 sqrt(5/6)
     const double root = std::sqrt(c.r_eff * c.delta);
@@ -117,9 +101,6 @@ class HertzMindlin final : public Component {
     const double fn = (4.0 / 3.0) * m.e_star * root * c.delta + k56 * m.beta * std::sqrt(sn * c.m_eff) * c.vn;
     return {fn, st, -k56 * m.beta * std::sqrt(st * c.m_eff), m.mu};
   }
-
-  Parameters params_;
-  ContactTable<MaterialInput, Material> table_;
 };
 
 void register_components(Registrar& r) {

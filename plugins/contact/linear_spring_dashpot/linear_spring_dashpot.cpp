@@ -85,7 +85,7 @@ ParamSchema overrides() {
   return s;
 }
 
-class LinearSpringDashpot final : public Component {
+class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInput, Law> {
  public:
   static ParamSchema schema() {
     ParamSchema s("Linear spring-dashpot contacts with tangential spring history and Coulomb sliding.");
@@ -98,22 +98,8 @@ class LinearSpringDashpot final : public Component {
     add_pair_and_wall_lists(s, overrides());
     return s;
   }
-  static StageMask stages() { return bit(Stage::setup) | bit(Stage::force); }
 
-  LinearSpringDashpot(const Parameters& p, const BuildContext& b)
-      : params_(p), table_(p, b.species, read(p, LawInput{}), read, make_law) {}
-
-  void run(Stage stage, RunContext& ctx) override {
-    State& st = ctx.state;
-    if (stage == Stage::setup) {
-      request_neighbors(st, params_);
-      return;
-    }
-    // (walls are resolved at the first force call, after every setup ran)
-    if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
-    apply_pair_contacts(st, ctx.dt, *this);
-    apply_wall_contacts(st, ctx.dt, *this);
-  }
+  LinearSpringDashpot(const Parameters& p, const BuildContext& b) : ContactLaw(p, b.species, read, make_law) {}
 
   // Shortest contact time over species pairs and walls with the lightest
   // particles: t_n = pi sqrt(m / (k_n - eta_n^2 / 4m)) = sqrt(m / k_n) sqrt(pi^2 + ln^2 e),
@@ -146,17 +132,11 @@ class LinearSpringDashpot final : public Component {
     return best;
   }
 
-  ContactCoefficients pair(int si, int sj, const ContactKinematics& c) const { return coefficients(table_.pair(si, sj), c); }
-  ContactCoefficients wall(std::size_t k, int, const ContactKinematics& c) const { return coefficients(table_.wall(k), c); }
-
- private:
+  // The force law per contact (called by the shared loop).
   static ContactCoefficients coefficients(const Law& l, const ContactKinematics& c) {
     const double sm = std::sqrt(c.m_eff);
     return {l.kn * c.delta - l.cn * sm * c.vn, l.kt, l.ct * sm, l.mu};
   }
-
-  Parameters params_;
-  ContactTable<LawInput, Law> table_;
 };
 
 void register_components(Registrar& r) {
