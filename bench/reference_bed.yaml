@@ -4,9 +4,11 @@
 # e = 0.97, dt = 2.08e-6 s, neighbour skin 20 um, 10,000 steps, velocity Verlet.
 # The box is the fixture's (12 mm high, as the peers run it) and is moved as a
 # whole (vibrating_box) instead of the peers' equivalent box-frame gravity.
-# The peers start the bed at rest in the box frame; here the box moves with
-# z = A sin(w t), so its velocity at t = 0 is A w = Gamma g / w = 0.312263 m/s
-# and the bed is given that velocity: the same motion relative to the box.
+# The peers work in the box frame with gravity g_z(t) = -g - A w^2 sin(w t)
+# (shared/bench/README.md), which is a box moving as z = -A sin(w t), i.e.
+# phase pi here; they start the bed at rest in that frame, so here the bed
+# starts with the box's velocity at t = 0, -A w = -Gamma g / w = -0.312263 m/s:
+# the same motion relative to the box.
 # Differences from the peers: the normal damping follows e per pair (the peers
 # use one damping rate for all pairs, so their e is 0.94-0.98 by pair).
 simulation:
@@ -24,13 +26,14 @@ components:
     type: lammps_data
     file: ../../shared/bench/bed_settled.data
     species: [bronze, glass]
-    velocity: [0, 0, 0.312263 m/s]
+    velocity: [0, 0, -0.312263 m/s]
   gravity: {type: gravity}
   box:
     type: vibrating_box
     hi: [8.25 mm, 0.65 mm, 12 mm]
     frequency: 55 Hz
     gamma: 11
+    phase: 3.141592653589793
   contact:
     type: linear_spring_dashpot
     stiffness: 20 N/m

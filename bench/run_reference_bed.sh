@@ -25,23 +25,25 @@ results="$work/results.txt"
 perf=$(grep '^performance:' "$work/granflow.log")
 pss=$(echo "$perf" | sed -E 's/.*= ([0-9.e+]+) particle-steps\/s.*/\1/')
 rss=$(grep 'Maximum resident set size' "$work/granflow.time" | awk '{print $NF}')
-# Mean height relative to the floor, which is at A sin(w t) at the end.
+# Mean height relative to the floor, which is at A sin(w t + pi) at the end
+# (the phase of bench/reference_bed.yaml).
 zrel=$(python3 - "$work/granflow/series.csv" "$end" <<'PY'
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 last = rows[-1]
 t = float(last["time"]); w = 2 * math.pi * 55; A = 11 * 9.81 / w**2
 z = (7500 * float(last["mean_z_bronze"]) + 22500 * float(last["mean_z_glass"])) / 30000
-print(f"{z - A * math.sin(w * t):.6e}")
+print(f"{z - A * math.sin(w * t + math.pi):.6e}")
 PY
 )
 echo "code=granflow threads=1 particles=30000 steps=$steps particle_steps_per_s=$pss peak_rss_kb=$rss mean_z_end=$zrel" | tee -a "$results"
 echo "code=granflow threads=2 not measured: OpenMP is not implemented yet" | tee -a "$results"
 
-if [ -x "$root/bench/peers/run_peers.sh" ] || [ -f "$root/bench/peers/run_peers.sh" ]; then
-  STEPS=$steps bash "$root/bench/peers/run_peers.sh" > "$work/peers.log" 2>&1 || { cat "$work/peers.log"; exit 1; }
-  grep '^peer=' "$work/peers.log" | tee -a "$results"
+if ! bash "$root/bench/peers/run_peers.sh" --steps "$steps" --work "$work/peers" > "$work/peers.log" 2>&1; then
+  cat "$work/peers.log"
+  exit 1
 fi
+tee -a "$results" < "$work/peers/peers.txt"
 
 python3 - "$results" <<'PY'
 import re, sys
