@@ -17,8 +17,11 @@ function(granflow_add_plugin name)
   else()
     target_link_libraries(${target} PRIVATE granflow::core)
   endif()
-  # Unresolved symbols are a build error here, not a load error later.
-  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  # Unresolved symbols are a build error here, not a load error later (not
+  # under clang's sanitizers, whose runtime only executables link).
+  if(NOT GRANFLOW_FUZZ)
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME granflow_${name}
                         CXX_VISIBILITY_PRESET hidden)
   if(GFP_OUTPUT_DIRECTORY)

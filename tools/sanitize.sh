@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the unit and verification tests with AddressSanitizer and
 # UndefinedBehaviorSanitizer in ./build-asan and runs them; any sanitizer
-# report fails (halt_on_error). The install test is left out of this build.
+# report fails (halt_on_error). Left out of this build: the install test, and
+# the settling test (8e7 particle-steps: 170 s under ASan, 8 s without; the
+# same contact code runs under ASan in the shorter contact tests).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${GRANFLOW_ASAN_BUILD_DIR:-$root/build-asan}
@@ -11,4 +13,4 @@ cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" -L "unit|verification" --timeout 600
+ctest --output-on-failure -j"$(nproc)" -L "unit|verification" -E "^Settling\." --timeout 600

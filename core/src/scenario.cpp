@@ -332,6 +332,9 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     if (cp.has("every")) spec.every = cp.integer("every");
     if (cp.has("interval")) {
       const double ratio = cp.number("interval") / st.time_step;
+      if (ratio > 1e15)  // (found by the fuzzer: the step count must fit an integer)
+        throw cp.error("interval", "interval " + number_text(cp.number("interval")) + " s is " + number_text(ratio) +
+                                       " time steps; at most 1e15 are allowed");
       const double k = std::round(ratio);
       if (k < 1 || std::fabs(ratio - k) > 1e-6 * k)
         throw cp.error("interval", "interval " + number_text(cp.number("interval")) +
