@@ -146,6 +146,11 @@ void State::reorder(const std::vector<std::uint32_t>& order) {
       std::copy_n(wall_history.begin() + static_cast<std::ptrdiff_t>(order[k] * row), row, h.begin() + static_cast<std::ptrdiff_t>(k * row));
     wall_history.swap(h);
   }
+  if (wall_contacts.size() == n) {
+    std::vector<std::uint64_t> m(n);
+    for (std::size_t k = 0; k < n; ++k) m[k] = wall_contacts[order[k]];
+    wall_contacts.swap(m);
+  }
   contact_history.renumber(old_to_new);
 }
 

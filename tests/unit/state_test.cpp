@@ -94,6 +94,8 @@ TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
   s.wall_history_width = 3;
   s.wall_history.assign(4 * 6 * 3, 0.0);
   s.wall_history[(2 * 6 + 4) * 3] = 7.0;  // particle 2, wall z_lo
+  s.wall_contacts.assign(4, 0);
+  s.wall_contacts[2] = 1u << 4;
   s.contact_history.set_width(1);
   s.contact_history.remap({ContactHistory::make_key(0, 3), ContactHistory::make_key(1, 2)});
   s.contact_history.values(0)[0] = 3.0;
@@ -103,6 +105,8 @@ TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
   EXPECT_DOUBLE_EQ(s.particles.radius()[1], 3e-3);
   EXPECT_EQ(s.particles.position()[3], Vec3(0, 0, 0));
   EXPECT_DOUBLE_EQ(s.wall_history[(1 * 6 + 4) * 3], 7.0);  // followed particle 2, now at 1
+  EXPECT_EQ(s.wall_contacts[1], 1u << 4);
+  EXPECT_EQ(s.wall_contacts[2], 0u);
   // (0,3) -> (3,0) = key(0,3); (1,2) -> (2,1) = key(1,2): same keys, values follow.
   ASSERT_EQ(s.contact_history.size(), 2u);
   EXPECT_EQ(s.contact_history.keys()[0], ContactHistory::make_key(0, 3));

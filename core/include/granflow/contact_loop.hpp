@@ -139,10 +139,13 @@ void apply_wall_contacts(State& st, double dt, const Law& law) {
   auto& P = st.particles;
   const std::size_t nw = st.walls.size(), n = P.size();
   if (nw == 0) return;
+  if (nw > 64) throw RunError("at most 64 walls are supported, the scene has " + std::to_string(nw));
   if (st.wall_history_width != 3 || st.wall_history.size() != n * nw * 3) {
     st.wall_history_width = 3;
     st.wall_history.resize(n * nw * 3, 0.0);  // particles are only appended: old slots keep their place
+    st.wall_contacts.resize(n, 0);
   }
+  std::uint64_t* touching = st.wall_contacts.data();
   const Vec3* x = P.position();
   const Vec3* v = P.velocity();
   const Vec3* w = P.angular_velocity();
@@ -154,12 +157,17 @@ void apply_wall_contacts(State& st, double dt, const Law& law) {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < nw; ++k) {
       const Wall& wall = st.walls[k];
-      double* h = st.wall_history.data() + (i * nw + k) * 3;
       const double delta = r[i] - (x[i] - wall.point).dot(wall.normal);
+      const std::uint64_t bit = std::uint64_t{1} << k;
+      double* h = st.wall_history.data() + (i * nw + k) * 3;
       if (delta <= 0) {
-        if (h[0] != 0 || h[1] != 0 || h[2] != 0) h[0] = h[1] = h[2] = 0;
+        if (touching[i] & bit) {  // the contact ended: drop its history
+          h[0] = h[1] = h[2] = 0;
+          touching[i] &= ~bit;
+        }
         continue;
       }
+      touching[i] |= bit;
       ContactKinematics c;
       c.n = wall.normal;
       c.delta = delta;

@@ -122,8 +122,12 @@ struct State {
   // Candidate pairs for contacts (enabled by a contact law) and the walls.
   NeighborList neighbors;
   std::vector<Wall> walls;
-  // Per particle and wall, `wall_history_width` doubles: [i][wall][k].
+  // Per particle and wall, `wall_history_width` doubles: [i][wall][k], and per
+  // particle a bit per wall in contact (so that the history of the many
+  // particle-wall pairs not in contact is never read: 4 MB a step for the
+  // reference bed).
   std::vector<double> wall_history;
+  std::vector<std::uint64_t> wall_contacts;
   int wall_history_width = 0;
   // Per-species acceleration terms (gravity, frame accelerations): zeroed by
   // the core at the start of pre_force, added to by force modifiers, applied
