@@ -78,13 +78,16 @@ struct CliResult {
   std::string out, err;
 };
 
-// Runs the granflow executable with arguments (shell-quoted by the caller).
-inline CliResult run_cli(const std::string& args, const fs::path& cwd = {}) {
+// Runs the granflow executable with arguments (shell-quoted by the caller),
+// with GRANFLOW_PLUGIN_PATH set to `plugin_path`, or unset when it is empty.
+inline CliResult run_cli(const std::string& args, const fs::path& cwd = {}, const fs::path& plugin_path = {}) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out", err = tmp.path() / "err";
   std::string cmd;
   if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && ";
-  cmd += std::string("env -u GRANFLOW_PLUGIN_PATH '") + GRANFLOW_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  cmd += plugin_path.empty() ? std::string("env -u GRANFLOW_PLUGIN_PATH ")
+                             : "env GRANFLOW_PLUGIN_PATH='" + plugin_path.string() + "' ";
+  cmd += std::string("'") + GRANFLOW_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   int raw = std::system(cmd.c_str());
   CliResult r;
   if (WIFEXITED(raw)) r.status = WEXITSTATUS(raw);

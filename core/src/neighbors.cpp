@@ -1,6 +1,7 @@
 #include "granflow/neighbors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace granflow {
@@ -24,32 +25,62 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   return false;
 }
 
+namespace {
+
+// The linked-cell grid over the particles' bounding box: cells at least as
+// wide as the largest cut-off 2 r_max + skin, so the 27 surrounding cells hold
+// every candidate; widened if particles are spread so thinly that the cell
+// count would exceed a few per particle. Cells are numbered z, then y, then x.
+struct CellGrid {
+  Vec3 lo;
+  double cell = 1;
+  std::array<std::int64_t, 3> dims{1, 1, 1};
+
+  CellGrid(const ParticleArrays& p, double skin) {
+    const std::size_t n = p.size();
+    const Vec3* x = p.position();
+    lo = x[0];
+    Vec3 hi = x[0];
+    double rmax = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = lo.cwiseMin(x[i]);
+      hi = hi.cwiseMax(x[i]);
+      rmax = std::max(rmax, p.radius()[i]);
+    }
+    cell = 2 * rmax + std::max(skin, 0.0);
+    if (!(cell > 0)) cell = 1;
+    const Vec3 extent = hi - lo;
+    auto count = [&](double c) {
+      double total = 1;
+      for (int d = 0; d < 3; ++d) total *= std::floor(extent[d] / c) + 1;
+      return total;
+    };
+    while (count(cell) > 4.0 * static_cast<double>(n) + 64) cell *= 1.26;
+    for (int d = 0; d < 3; ++d)
+      dims[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::floor(extent[d] / cell)) + 1;
+  }
+  std::int64_t count() const { return dims[0] * dims[1] * dims[2]; }
+  std::int64_t coord(const Vec3& x, int d) const {
+    auto c = static_cast<std::int64_t>((x[d] - lo[d]) / cell);
+    return std::clamp<std::int64_t>(c, 0, dims[static_cast<std::size_t>(d)] - 1);
+  }
+  std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const { return (cz * dims[1] + cy) * dims[0] + cx; }
+  std::uint32_t cell_of(const Vec3& x) const {
+    return static_cast<std::uint32_t>(index(coord(x, 0), coord(x, 1), coord(x, 2)));
+  }
+};
+
+}  // namespace
+
 std::vector<std::uint32_t> NeighborList::spatial_order(const ParticleArrays& p) const {
   const std::size_t n = p.size();
   std::vector<std::uint32_t> order(n);
   if (n == 0) return order;
+  const CellGrid grid(p, skin_);
   const Vec3* x = p.position();
-  Vec3 lo = x[0], hi = x[0];
-  double rmax = 0;
+  std::vector<std::uint32_t> key(n), start(static_cast<std::size_t>(grid.count()) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(x[i]);
-    hi = hi.cwiseMax(x[i]);
-    rmax = std::max(rmax, p.radius()[i]);
-  }
-  double cell = 2 * rmax + std::max(skin_, 0.0);
-  if (!(cell > 0)) cell = 1;
-  const Vec3 extent = hi - lo;
-  auto dims = [&](double c, int d) { return static_cast<std::int64_t>(std::floor(extent[d] / c)) + 1; };
-  while (static_cast<double>(dims(cell, 0)) * static_cast<double>(dims(cell, 1)) * static_cast<double>(dims(cell, 2)) >
-         4.0 * static_cast<double>(n) + 64)
-    cell *= 1.26;
-  const std::int64_t nx = dims(cell, 0), ny = dims(cell, 1), nz = dims(cell, 2);
-  std::vector<std::uint32_t> key(n), start(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    auto c = [&](int d, std::int64_t m) {
-      return std::clamp<std::int64_t>(static_cast<std::int64_t>((x[i][d] - lo[d]) / cell), 0, m - 1);
-    };
-    key[i] = static_cast<std::uint32_t>((c(2, nz) * ny + c(1, ny)) * nx + c(0, nx));
+    key[i] = grid.cell_of(x[i]);
     ++start[key[i] + 1];
   }
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
@@ -77,38 +108,15 @@ void NeighborList::build(const ParticleArrays& p) {
   ++builds_;
   if (n < 2) return;
 
-  Vec3 lo = x[0], hi = x[0];
-  double rmax = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(x[i]);
-    hi = hi.cwiseMax(x[i]);
-    rmax = std::max(rmax, r[i]);
-  }
-  // Cells at least as wide as the largest cut-off, so the 27 surrounding cells
-  // hold every candidate; widened if particles are spread so thinly that the
-  // cell count would exceed a few per particle.
-  double cell = 2 * rmax + skin_;
-  const Vec3 extent = hi - lo;
-  auto count = [&](double c) {
-    double total = 1;
-    for (int d = 0; d < 3; ++d) total *= std::floor(extent[d] / c) + 1;
-    return total;
-  };
-  while (count(cell) > 4.0 * static_cast<double>(n) + 64) cell *= 1.26;
-  std::array<std::int64_t, 3> dims{};
-  for (int d = 0; d < 3; ++d) dims[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::floor(extent[d] / cell)) + 1;
-  const std::int64_t ncell = dims[0] * dims[1] * dims[2];
-  auto coord = [&](const Vec3& xi, int d) {
-    auto c = static_cast<std::int64_t>((xi[d] - lo[d]) / cell);
-    return std::clamp<std::int64_t>(c, 0, dims[static_cast<std::size_t>(d)] - 1);
-  };
-  auto index = [&](std::int64_t cx, std::int64_t cy, std::int64_t cz) { return (cz * dims[1] + cy) * dims[0] + cx; };
+  const CellGrid grid(p, skin_);
+  const auto& dims = grid.dims;
+  const std::int64_t ncell = grid.count();
 
   // Counting sort of particles into cells.
   cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
   std::vector<std::uint32_t> cell_of(n);
   for (std::size_t i = 0; i < n; ++i) {
-    auto c = static_cast<std::uint32_t>(index(coord(x[i], 0), coord(x[i], 1), coord(x[i], 2)));
+    const std::uint32_t c = grid.cell_of(x[i]);
     cell_of[i] = c;
     ++cell_start_[c + 1];
   }
@@ -121,7 +129,7 @@ void NeighborList::build(const ParticleArrays& p) {
 
   std::vector<std::uint32_t> found;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t cx = coord(x[i], 0), cy = coord(x[i], 1), cz = coord(x[i], 2);
+    const std::int64_t cx = grid.coord(x[i], 0), cy = grid.coord(x[i], 1), cz = grid.coord(x[i], 2);
     found.clear();
     for (std::int64_t dz = -1; dz <= 1; ++dz) {
       const std::int64_t z = cz + dz;
@@ -132,7 +140,7 @@ void NeighborList::build(const ParticleArrays& p) {
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
           const std::int64_t xx = cx + dx;
           if (xx < 0 || xx >= dims[0]) continue;
-          const auto c = static_cast<std::size_t>(index(xx, y, z));
+          const auto c = static_cast<std::size_t>(grid.index(xx, y, z));
           for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             const std::uint32_t j = cell_items_[k];
             if (j <= i) continue;

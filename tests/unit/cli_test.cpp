@@ -13,21 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string env_plugins() { return "GRANFLOW_PLUGIN_PATH='" + gftest::test_plugin_dir().string() + "' "; }
-
-CliResult run_with_test_plugins(const std::string& args, const fs::path& cwd) {
-  TempDir tmp;
-  const fs::path out = tmp.path() / "out", err = tmp.path() / "err";
-  std::string cmd = "cd '" + cwd.string() + "' && " + env_plugins() + "'" + GRANFLOW_EXE + "' " + args + " >'" +
-                    out.string() + "' 2>'" + err.string() + "'";
-  int raw = std::system(cmd.c_str());
-  CliResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  r.out = gftest::read_file(out);
-  r.err = gftest::read_file(err);
-  return r;
-}
-
 void expect_clean_failure(const CliResult& r, const std::string& what) {
   EXPECT_EQ(r.status, 1) << what << "\n" << r.err;
   EXPECT_EQ(r.err.rfind("granflow: ", 0), 0u) << what << ": " << r.err;
@@ -47,7 +32,7 @@ TEST(Cli, EveryBadInputGivesOneClearErrorAndWritesNothing) {
     ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << file << " lacks its '# expect: REGEX' line";
     const std::regex expect(first.substr(10));
     TempDir cwd;
-    CliResult r = run_with_test_plugins("run --quiet '" + file.string() + "'", cwd.path());
+    CliResult r = run_cli("run --quiet '" + file.string() + "'", cwd.path(), gftest::test_plugin_dir());
     expect_clean_failure(r, file.filename().string());
     EXPECT_TRUE(std::regex_search(r.err, expect)) << file.filename() << "\n  got:  " << r.err << "  want: " << first;
     EXPECT_TRUE(fs::is_empty(cwd.path())) << file.filename() << " left files behind";
