@@ -18,6 +18,8 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
     : settings_(r.settings), options_(std::move(options)), overwrite_(r.overwrite || options_.overwrite),
       output_location_(r.output_location), time_step_location_(r.time_step_location), rng_(r.settings.seed) {
   scenario_text_ = to_yaml(scenario.root);
+  for (const auto& c : r.components)
+    if (c.enabled && c.info && c.info->family == "insertion") inserters_.push_back({c.instance, c.info->name, c.location});
   if (!options_.output_override.empty()) settings_.output_dir = options_.output_override;
   if (options_.threads >= 0) settings_.threads = options_.threads;
   if (settings_.threads == 0) settings_.threads = hardware_threads();
@@ -120,8 +122,9 @@ void Simulation::clear_forces() {
   });
 }
 
-void Simulation::initial_forces() {
+void Simulation::initial_forces(bool settling) {
   RunContext ctx = context();
+  ctx.settling = settling;
   clear_forces();
   update_neighbors();
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
@@ -137,7 +140,9 @@ void Simulation::setup_only() {
   scheduler_.run_stage(Stage::setup, ctx, 0);
   // Writers fix their columns at their first call, after this.
   state_.diagnostics.close_declarations();
-  initial_forces();  // (the contact laws learn the walls here)
+  // (the contact laws learn the walls here; with settling, this is its first step)
+  initial_forces(settings_.settle.enabled);
+  check_start_inside_walls();
   check_time_step();
   if (settings_.settle.enabled) settle();
   set_up_ = true;
@@ -146,6 +151,47 @@ void Simulation::setup_only() {
 // Runs the scene with the clock held at start_time (boundaries still) until
 // the fastest particle is slower than settle.speed, then puts every particle
 // at rest and evaluates the forces of the resting bed for the first step.
+// Refuses a start with particles placed through a wall, as the walls stand
+// at the start (a vibrating box is already offset by z(0) = A sin(phase)):
+// the wall would fire them off at tens of m/s. A settled bed from a file
+// overlaps its floor by its weight over k_n, far below the 10% allowed here.
+void Simulation::check_start_inside_walls() const {
+  const auto& P = state_.particles;
+  const Vec3* x = P.position();
+  const double* r = P.radius();
+  for (const auto& w : state_.walls) {
+    std::size_t count = 0, worst = 0;
+    double deepest = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double overlap = r[i] - (x[i] - w.point).dot(w.normal);
+      if (overlap > 0.1 * r[i]) {
+        if (count == 0 || overlap > deepest) deepest = overlap, worst = i;
+        ++count;
+      }
+    }
+    if (count == 0) continue;
+    const Vec3 at = x[worst];
+    const std::string what =
+        std::to_string(count) + " particle(s) start through wall " + w.name + " (by more than 10% of their radius), " +
+        "as the walls stand at t = " + number_text(settings_.start_time) + " s: the deepest, id " +
+        std::to_string(P.id()[worst]) + " (" + state_.species[P.species()[worst]].name + ") at (" +
+        number_text(at.x()) + ", " + number_text(at.y()) + ", " + number_text(at.z()) + ") m, by " +
+        number_text(deepest) + " m; the wall passes through (" + number_text(w.point.x()) + ", " +
+        number_text(w.point.y()) + ", " + number_text(w.point.z()) + ") m with normal (" + number_text(w.normal.x()) +
+        ", " + number_text(w.normal.y()) + ", " + number_text(w.normal.z()) + "). Place the particles inside the " +
+        "walls where they stand at the start (a vibrating box is already moved by A sin(phase) then); nothing was " +
+        "written.";
+    if (inserters_.size() == 1) {
+      const auto& c = inserters_.front();
+      throw InputError(c.location, "component '" + c.instance + "' (" + c.type + "): " + what, c.instance);
+    }
+    std::string list;
+    for (const auto& c : inserters_)
+      list += (list.empty() ? "" : ", ") + ("'" + c.instance + "' (" + c.type + ", " + c.location.str() + ")");
+    throw RunError(what + (list.empty() ? std::string() : " Components that insert particles: " + list + "."));
+  }
+}
+
 void Simulation::settle() {
   const auto& cfg = settings_.settle;
   const double ratio = cfg.max_time / settings_.time_step;  // (a whole number of steps when it is one, up to round-off)

@@ -57,7 +57,13 @@ class Simulation {
   void clear_forces();
   void check_time_step();
   void update_neighbors();
-  void initial_forces();
+  void initial_forces(bool settling = false);
+  void check_start_inside_walls() const;
+  struct Inserter {
+    std::string instance, type;
+    SourceLocation location;
+  };
+  std::vector<Inserter> inserters_;  // the scene's insertion components, for errors about where particles start
   void step_once(bool settling = false);
   RunContext context();
   CheckpointData capture();
