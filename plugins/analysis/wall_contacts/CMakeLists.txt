@@ -1,0 +1,1 @@
+granflow_add_plugin(wall_contacts wall_contacts.cpp)
