@@ -53,6 +53,7 @@ std::string scene(int threads, const std::string& friction = "0.5") {
          "  integrator: {type: velocity_verlet}\n"
          "  watchdog: {type: watchdog, every: 50}\n"
          "  seg: {type: segregation, every: 25, bins: 4}\n"  // its history must carry over too
+         "  walls: {type: wall_contacts, every: 5}\n"        // and its totals
          "  series: {type: scalar_series, every: 25}\n"
          "  h5: {type: hdf5, every: 50, snapshot_every: 3}\n";
 }
