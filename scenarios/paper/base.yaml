@@ -4,13 +4,19 @@
 #
 # Bed: 7,500 bronze and 22,500 glass spheres, radius 55 um with a Gaussian
 # spread of 7.5 um (clipped at 3 sigma), randomly mixed, inserted without
-# overlap over the whole box and settled to rest before the run (about 6.5 mm
-# high). Box 8.25 mm wide (x), 0.65 mm deep (y).
-# Box height 20 mm: the paper does not give it. SPEC says that at Gamma = 11
-# the bed (top ~7 mm) flies 4-5 mm and, in the peer runs, hits a 12 mm lid;
-# 20 mm was chosen to leave the lid out of the physics. Measured in the first
-# reference run (docs/validation.md): in vacuum the bed's top still reached
-# the lid (20.5 mm at the top of the stroke), so this height is under review.
+# overlap over the lowest 19.9 mm of the box and settled to rest before the
+# run (about 6.5 mm high). Box 8.25 mm wide (x), 0.65 mm deep (y).
+# Box height 80 mm. The paper does not give it; SPEC asks for a lid that is
+# not part of the physics. Measured (docs/validation.md, row 1): shaken in
+# vacuum at Gamma = 11 with e = 0.97 the bed becomes a granular gas whose
+# top thins out exponentially, about 5x per 10 mm. In a 60 mm box, over
+# 0.1-0.6 s, on average 77 particles were above 30 mm, 15 above 40 mm, 3
+# above 50 mm, and the fastest reached the lid. A 20 mm lid (the first
+# choice, after SPEC's 4-5 mm flight, which is with gas) was reached by the
+# bed's top itself. At 80 mm the extrapolated number above the lid is about
+# 0.02; the reference run's `wall_contacts` measures the lid's share. A
+# scene that shakes less, or has gas that damps the flight, may lower it if
+# it shows the same with `wall_contacts`.
 # Contacts: linear spring-dashpot, k_n = 20 N/m, e = 0.97, b0 = 0.33,
 # mu = 0.1, the same for every species pair and for the walls; k_t is
 # derived, (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e) = 6.425 N/m.
@@ -39,7 +45,7 @@ components:
   gravity: {type: gravity}
   box:
     type: vibrating_box
-    hi: [8.25 mm, 0.65 mm, 20 mm]
+    hi: [8.25 mm, 0.65 mm, 80 mm]
     frequency: 55 Hz
     gamma: 0
   contact:

@@ -19,5 +19,8 @@ components:
   # dt = 2.08e-6 s does not divide 0.01 s or 0.1 s: rates in whole steps.
   # The analysis comes before the writers, so their rows hold its values.
   segregation: {type: segregation, every: 4808}  # 0.01 s; bronze is the heavy species
+  # Is the lid out of the physics? Contacts with the lid against the floor's;
+  # every 10 steps sees each contact (one lasts about 14 steps).
+  walls: {type: wall_contacts, every: 10, walls: [z_hi, z_lo]}
   series: {type: scalar_series, every: 4808}    # 0.01 s (0.01000064 s)
   snapshots: {type: hdf5, every: 48077}         # 0.1 s (0.10000016 s)

@@ -18,7 +18,7 @@ components:
       - {species: bronze, count: 750, radius: 55 um, sigma: 7.5 um, clip: 3}
       - {species: glass, count: 2250, radius: 55 um, sigma: 7.5 um, clip: 3}
   box:
-    hi: [0.825 mm, 0.65 mm, 20 mm]
+    hi: [0.825 mm, 0.65 mm, 80 mm]
   segregation: {type: segregation, every: 481}  # 0.001 s
   series: {type: scalar_series, every: 481}   # 0.001 s (0.00100048 s)
   snapshots: {type: hdf5, every: 4808}        # 0.01 s (0.01000064 s)
