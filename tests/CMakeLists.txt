@@ -54,3 +54,7 @@ add_test(NAME render_pictures
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/render_test.py $<TARGET_FILE:granflow>
                  ${CMAKE_SOURCE_DIR}/tools/render.py)
 set_tests_properties(render_pictures PROPERTIES LABELS tools TIMEOUT 300)
+add_test(NAME flight_heights
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/flight_heights_test.py $<TARGET_FILE:granflow>
+                 ${CMAKE_SOURCE_DIR}/tools/flight_heights.py)
+set_tests_properties(flight_heights PROPERTIES LABELS tools TIMEOUT 120)
