@@ -141,6 +141,7 @@ void Simulation::setup_only() {
   // Writers fix their columns at their first call, after this.
   state_.diagnostics.close_declarations();
   // (the contact laws learn the walls here; with settling, this is its first step)
+  scheduler_.set_settling(settings_.settle.enabled);
   initial_forces(settings_.settle.enabled);
   check_start_inside_walls();
   check_time_step();
@@ -206,7 +207,7 @@ void Simulation::settle() {
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t steps = 0;
   double speed = 0;
-  scheduler_.run_core("settling", Stage::setup, [&] {
+  {
     do {  // (a first check only after one interval: particles inserted at rest are not a resting bed)
       if (steps >= max_steps)
         throw RunError("the bed did not come to rest within simulation: settle: max_time = " + number_text(cfg.max_time) +
@@ -216,7 +217,8 @@ void Simulation::settle() {
       for (std::int64_t k = 0; k < cfg.check_every && steps < max_steps; ++k, ++steps) step_once(true);
       speed = fastest();
     } while (!(speed < cfg.speed));
-  });
+  }
+  scheduler_.set_settling(false);
   auto& P = state_.particles;
   std::fill_n(P.velocity(), P.size(), Vec3::Zero());
   std::fill_n(P.angular_velocity(), P.size(), Vec3::Zero());

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -96,7 +97,7 @@ TEST(Scheduler, TimingTableHasARowPerComponentAndStage) {
   const std::string t = out.str();
   EXPECT_NE(t.find("a                      recorder             integrate                   3"), std::string::npos) << t;
   EXPECT_NE(t.find("clear forces           (core)               pre_force                   4"), std::string::npos) << t;
-  EXPECT_NE(t.find("per stage:"), std::string::npos);
+  EXPECT_NE(t.find("per stage (the run):"), std::string::npos);
   g_log = nullptr;
 }
 
@@ -108,4 +109,48 @@ TEST(Scheduler, AComponentTypeDeclaresItsOwnRateAndASceneMayOverrideIt) {
   EXPECT_EQ(sim->scheduler().entries()[0].every, 12);
   EXPECT_EQ(sim->scheduler().entries()[1].every, 1);
   g_log = nullptr;
+}
+
+// The calls column of a timing table's row (instance, stage), or -1.
+long long calls_in(const std::string& table, const std::string& instance, const std::string& stage) {
+  std::istringstream in(table);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream w(line);
+    std::string a, type, st;
+    long long n = -1;
+    if (w >> a >> type >> st >> n && a == instance && st == stage) return n;
+  }
+  return -1;
+}
+
+TEST(Scheduler, TimeSpentSettlingIsKeptApartFromTheRunsRows) {
+  // A particle resting on the floor: the first speed check, after 100 steps,
+  // finds it at rest; then 30 steps of the run.
+  const double r = 55e-6, m = 2525 * 4.0 / 3.0 * M_PI * r * r * r, k = 20;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "simulation: {time_step: 1e-6, end_time: 3e-5, settle: {max_time: 0.01, check_interval: 1e-4}}\n"
+                "species: {glass: {density: 2525}}\n"
+                "components:\n"
+                "  gravity: {type: gravity}\n"
+                "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 2 mm]}\n"
+                "  contact: {type: linear_spring_dashpot, stiffness: %.17g, restitution: 0.5}\n"
+                "  integrator: {type: symplectic_euler}\n"
+                "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, %.17g]}]}\n",
+                k, r - m * 9.81 / k);
+  auto b = gftest::build(buf);
+  b->sim->advance(30);
+  std::ostringstream out;
+  b->sim->scheduler().write_timing_table(out, 1.0);
+  const std::string t = out.str();
+  const auto split = t.find("while the bed settled");
+  ASSERT_NE(split, std::string::npos) << t;
+  const std::string run = t.substr(0, split), settle = t.substr(split);
+  EXPECT_EQ(calls_in(run, "integrator", "integrate"), 30) << t;
+  EXPECT_EQ(calls_in(settle, "integrator", "integrate"), 100) << t;
+  // The force evaluation before settling belongs to it; the one at t0 to the run.
+  EXPECT_EQ(calls_in(settle, "contact", "force"), 101) << t;
+  EXPECT_EQ(calls_in(run, "contact", "force"), 31) << t;
+  EXPECT_EQ(t.find("settling               (core)"), std::string::npos) << "settling counted twice\n" << t;
 }

@@ -35,11 +35,16 @@ class Scheduler {
     account(core_row(what), s, std::chrono::steady_clock::now() - t0);
   }
 
+  // Time spent while the bed settles before the run is kept apart from the
+  // run's own (its steps are not the run's steps).
   struct TimingRow {
     std::string instance, type;
     std::array<double, kStageCount> seconds{};
     std::array<std::int64_t, kStageCount> calls{};
+    std::array<double, kStageCount> settle_seconds{};
+    std::array<std::int64_t, kStageCount> settle_calls{};
   };
+  void set_settling(bool on) { settling_ = on; }
   const std::vector<TimingRow>& timing() const { return timing_; }
   // The per-component, per-stage table; `wall` is the whole run's wall time.
   void write_timing_table(std::ostream& out, double wall_seconds) const;
@@ -49,6 +54,7 @@ class Scheduler {
   void account(std::size_t row, Stage s, std::chrono::steady_clock::duration d);
   std::vector<Entry> entries_;
   std::vector<TimingRow> timing_;  // entries first, then core rows
+  bool settling_ = false;
 };
 
 }  // namespace granflow
