@@ -2,12 +2,15 @@
 """Pictures of granflow runs, drawn from a run's HDF5 output (particles.h5).
 
     render.py snapshots RUN_DIR [--file particles.h5] [--last | --index K ...] [--vectors FIELD]
+                        [--zrange ZMIN ZMAX]
         one PNG per snapshot, like a paper figure: particles as discs of their
         true size in the x-z plane (seen from -y, the front drawn last),
         coloured by species with a legend, the time in the title; with gas
         fields in the file, the field FIELD (default: `drag`, 3 components
         per cell) as one arrow per (x, z) cell, averaged over y. No such field:
         particles only (said on stderr only when FIELD was asked for).
+        The frame holds every particle of the snapshots drawn, or the
+        heights --zrange gives (mm; the title counts those outside).
     render.py mixing RUN_DIR
         the segregation analysis's series: the Lacey mixing index and each
         species' mean height relative to the bed over time, the time the
@@ -131,6 +134,10 @@ def cmd_snapshots(a):
             lo, hi = np.array([0.0, 0.0]), np.array([1e-3, 1e-3])
         pad = 0.03 * max(hi - lo)
         lo, hi = lo - pad, hi + pad
+        if a.zrange:
+            if not a.zrange[1] > a.zrange[0]:
+                raise Failure(f"--zrange {a.zrange[0]:g} {a.zrange[1]:g}: the top must be above the bottom (mm)")
+            lo[1], hi[1] = a.zrange[0] / 1e3, a.zrange[1] / 1e3
         out = pictures_dir(a.run_dir, a.out)
         for n in names:
             s = f["snapshots"][n]
@@ -161,7 +168,13 @@ def cmd_snapshots(a):
             ax.set_aspect("equal")
             ax.set_xlabel("x [mm]")
             ax.set_ylabel("z [mm]")
-            ax.set_title(f"t = {float(s.attrs['time']):.4g} s")
+            title = f"t = {float(s.attrs['time']):.4g} s"
+            if a.zrange and len(r):
+                above = int(np.count_nonzero(x[:, 2] - r > hi[1]))
+                below = int(np.count_nonzero(x[:, 2] + r < lo[1]))
+                if above or below:
+                    title += f" ({above} particles above the frame, {below} below)"
+            ax.set_title(title)
             present = sorted(set(int(k) for k in sp))
             handles = [Line2D([], [], marker="o", linestyle="", markersize=8, markerfacecolor=colours[k],
                               markeredgecolor="none", label=species[k]) for k in present if k < len(species)]
@@ -313,6 +326,9 @@ def main(argv):
     s.add_argument("--last", action="store_true", help="only the last snapshot")
     s.add_argument("--index", type=int, nargs="+", help="only these snapshots (0-based)")
     s.add_argument("--vectors", help="gas field drawn as arrows per cell (default: drag, when present)")
+    s.add_argument("--zrange", type=float, nargs=2, metavar=("ZMIN", "ZMAX"),
+                   help="vertical extent of the frame in mm (default: all particles of the snapshots drawn); "
+                        "the title counts the particles outside it")
     m = sub.add_parser("mixing", parents=[common], help="mixing index and mean heights over time")
     m.add_argument("run_dir")
     m.add_argument("--out", help="folder for the picture (default RUN_DIR/pictures)")

@@ -76,6 +76,17 @@ with tempfile.TemporaryDirectory() as tmp:
         check(glass > 1500, f"glass's colour appears ({glass} pixels)")
         check(glass > bronze, "three times as much glass as bronze shows more glass")
 
+    # --zrange: a frame of the lower 1 mm holds glass only (the layered bed has bronze above it).
+    p = run(["/usr/bin/python3", render, "snapshots", run_dir, "--last", "--dpi", "100", "--zrange", "0", "1",
+             "--out", os.path.join(tmp, "zr")])
+    check(p.returncode == 0, "render.py snapshots --zrange")
+    if p.returncode == 0:
+        img = mpimg.imread(p.stdout.strip().splitlines()[-1])
+        bronze, glass = pixels_near(img, "#c07a2c"), pixels_near(img, "#6fa8dc")
+        check(glass > 500 and bronze < 150, f"the lower 1 mm shows glass, no bronze but its legend marker ({glass} and {bronze} pixels)")
+    p = run(["/usr/bin/python3", render, "snapshots", run_dir, "--last", "--zrange", "2", "1"])
+    check(p.returncode == 1 and "--zrange 2 1" in p.stderr, "an upside-down --zrange: a clear error: " + p.stderr.strip())
+
     # A gas field: arrows per cell (black pixels), no error.
     gas = os.path.join(tmp, "gas")
     shutil.copytree(run_dir, gas)
