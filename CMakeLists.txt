@@ -53,12 +53,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.70 REQUIRED COMPONENTS filesystem)
 
-# Build id recorded in every run's provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANFLOW_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANFLOW_GIT_REVISION)
-  set(GRANFLOW_GIT_REVISION "unknown")
-endif()
+# Build id recorded in every run's provenance: the git revision (and
+# "-dirty"), found at every build by cmake/BuildId.cmake (core/CMakeLists.txt).
 
 include(cmake/GranflowPlugin.cmake)
 

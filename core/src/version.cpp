@@ -2,5 +2,5 @@
 
 namespace granflow {
 const char* version_string() { return GRANFLOW_VERSION; }
-const char* build_id() { return GRANFLOW_BUILD_ID; }
+// build_id(): generated at build time (cmake/BuildId.cmake)
 }  // namespace granflow

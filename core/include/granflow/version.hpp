@@ -11,5 +11,5 @@
 namespace granflow {
 inline constexpr int kPluginApiVersion = 2;  // 2: Component::save/load (checkpoints)  // what this core accepts
 const char* version_string();                // "0.1.0"
-const char* build_id();                      // git revision at build time
+const char* build_id();                      // git revision at build time, "-dirty" if tracked files differ
 }  // namespace granflow
