@@ -145,6 +145,22 @@ CheckpointData Simulation::capture() {
   w.put("diagnostics/time", dt);
   w.put("diagnostics/value", dv);
   w.put("diagnostics/count", dc);
+  // Vector series: their latest values, concatenated, with their lengths.
+  {
+    std::vector<std::string> vnames;
+    std::vector<double> vt, vv;
+    std::vector<std::int64_t> vc, vlen;
+    for (const auto& s : state_.diagnostics.vectors()) {
+      vnames.push_back(s.name());
+      vt.push_back(s.time), vc.push_back(s.count), vlen.push_back(static_cast<std::int64_t>(s.values.size()));
+      vv.insert(vv.end(), s.values.begin(), s.values.end());
+    }
+    w.put("diagnostics/vector_names", joined(vnames));
+    w.put("diagnostics/vector_time", vt);
+    w.put("diagnostics/vector_count", vc);
+    w.put("diagnostics/vector_length", vlen);
+    w.put("diagnostics/vector_values", vv);
+  }
 
   std::vector<std::string> instances;
   const auto& entries = scheduler_.entries();
@@ -370,6 +386,22 @@ void Simulation::restore(const fs::path& file) {
     for (std::size_t k = 0; k < d.size(); ++k) {
       if (d.series()[k].name() != names[k]) throw core.error("diagnostic '" + names[k] + "' is not this scene's");
       d.restore(k, t[k], v[k], c[k]);
+    }
+    const auto vnames = lines(core.text("diagnostics/vector_names"));
+    const auto &vt = core.numbers("diagnostics/vector_time"), &vv = core.numbers("diagnostics/vector_values");
+    const auto &vc = core.integers("diagnostics/vector_count"), &vlen = core.integers("diagnostics/vector_length");
+    const std::size_t nv = d.vectors().size();
+    if (vnames.size() != nv || vt.size() != nv || vc.size() != nv || vlen.size() != nv)
+      throw core.error("the checkpoint's vector diagnostics are not the ones this scene publishes");
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < nv; ++k) {
+      const auto& s = d.vectors()[k];
+      const auto len = static_cast<std::size_t>(vlen[k]);
+      if (s.name() != vnames[k] || len != s.values.size() || at + len > vv.size())
+        throw core.error("vector diagnostic '" + vnames[k] + "' is not this scene's (name or length)");
+      d.restore_vector(k, vt[k], std::vector<double>(vv.begin() + static_cast<std::ptrdiff_t>(at),
+                                                     vv.begin() + static_cast<std::ptrdiff_t>(at + len)), vc[k]);
+      at += len;
     }
   }
   last_checkpoint_step_ = step_;

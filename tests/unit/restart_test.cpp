@@ -55,7 +55,7 @@ std::string scene(int threads, const std::string& friction = "0.5") {
          "  seg: {type: segregation, every: 25, bins: 4}\n"  // its history must carry over too
          "  walls: {type: wall_contacts, every: 5}\n"        // and its totals
          "  series: {type: scalar_series, every: 25}\n"
-         "  h5: {type: hdf5, every: 50, snapshot_every: 3}\n";
+         "  h5: {type: hdf5, every: 5, snapshot_every: 30}\n";  // more often than seg: its vectors are restored
 }
 
 std::string ckpt(long long step) {
@@ -190,12 +190,12 @@ TEST_P(Restart, KilledWhileWritingACheckpointThenRestartedIsBitIdentical) {
   // The HDF5 file: the same snapshots and series, every dataset equal.
   const auto h5a = h5_datasets(a / "particles.h5"), h5b = h5_datasets(b / "particles.h5");
   EXPECT_EQ(h5a.size(), h5b.size());
-  EXPECT_TRUE(h5a.count("snapshots/000008/position"));  // (calls at 0, 50, ..., 1200: every third, and the final)
+  EXPECT_TRUE(h5a.count("snapshots/000008/position"));  // (calls at 0, 5, ..., 1200: every 30th, and the final)
   for (const auto& [path, v] : h5a) {
     ASSERT_TRUE(h5b.count(path)) << path;
     EXPECT_TRUE(same_bits(v, h5b.at(path))) << path;
   }
-  EXPECT_EQ(h5a.at("series/time").size(), 1200u / 50 + 1);
+  EXPECT_EQ(h5a.at("series/time").size(), 1200u / 5 + 1);
   const std::string xmf = gftest::read_file(b / "particles.xmf");
   EXPECT_EQ(xmf, gftest::read_file(a / "particles.xmf"));
 }
