@@ -14,7 +14,9 @@
     render.py mixing RUN_DIR
         the segregation analysis's series: the Lacey mixing index and each
         species' mean height relative to the bed over time, the time the
-        final state was reached marked.
+        final state was reached marked. From the HDF5 file's series, or from
+        RUN_DIR/series.csv when that has more rows (the source is written
+        on the plot).
     render.py phase RUN_DIR [RUN_DIR ...] [--out FILE]
         a phase diagram: Gamma against frequency, one marker per run and
         outcome (top, middle, bottom, mixed). Gamma and f come from the
@@ -29,6 +31,7 @@ Needs Debian's python3-matplotlib, python3-h5py, python3-yaml
 (tools/install-deps.sh installs them).
 """
 import argparse
+import csv
 import math
 import os
 import re
@@ -195,44 +198,70 @@ def segregation_groups(f):
     return [k for k, g in f["series"].items() if isinstance(g, h5py.Group) and "mixing_index" in g]
 
 
+def series_columns(run_dir, f, groups):
+    """The series as {"INSTANCE.QUANTITY": array, "time": array}: from the HDF5
+    file, or from RUN_DIR/series.csv (scalar_series) when that has more rows
+    (the CSV writer often runs at the analysis's rate, the HDF5 writer at the
+    snapshots'). Returns (columns, source)."""
+    cols = {"time": np.asarray(f["series/time"])}
+    for gname in groups:
+        for key, d in f["series"][gname].items():
+            if isinstance(d, h5py.Dataset) and d.ndim == 1:
+                cols[f"{gname}.{key}"] = np.asarray(d)
+    csv_path = os.path.join(run_dir, "series.csv")
+    if os.path.isfile(csv_path):
+        with open(csv_path, newline="") as fh:
+            rows = list(csv.reader(fh))
+        if len(rows) > 1 and "time" in rows[0] and len(rows) - 1 > len(cols["time"]):
+            head = rows[0]
+            if all(f"{g}.mixing_index" in head for g in groups):
+                data = np.array([[float(x) if x else np.nan for x in r] for r in rows[1:] if len(r) == len(head)])
+                return {h: data[:, k] for k, h in enumerate(head)}, csv_path
+    return cols, f.filename
+
+
 def cmd_mixing(a):
     f, path = open_run(a.run_dir, a.file)
     with f:
         groups = segregation_groups(f)
         if not groups:
             raise Failure(f"{path}: no mixing index in /series (add a `segregation` component to the scene)")
-        t = np.asarray(f["series/time"])
-        out = pictures_dir(a.run_dir, a.out)
-        for gname in groups:
-            g = f["series"][gname]
-            fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), dpi=a.dpi, sharex=True)
-            m = np.asarray(g["mixing_index"])
-            top.plot(t, m, color="k")
-            top.set_ylabel("Lacey mixing index")
-            top.set_ylim(-0.05, 1.1)
-            top.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
-            top.set_title(f"{os.path.basename(os.path.abspath(a.run_dir))}: segregation ({gname})")
-            species = [text(s) for s in f["species/names"][()]] if "species" in f else []
-            colours = species_colours(species)
-            for k, s in enumerate(species):
-                key = "mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", s)
-                if key in g:
-                    bottom.plot(t, np.asarray(g[key]), color=colours[k], label=s)
-            bottom.set_ylabel("mean height / bed height")
-            bottom.set_xlabel("t [s]")
-            bottom.set_ylim(0, 1)
-            bottom.legend(loc="best")
-            if "final_state_time" in g and len(g["final_state_time"]):
-                tf = float(np.asarray(g["final_state_time"])[-1])
-                if math.isfinite(tf):
-                    for ax in (top, bottom):
-                        ax.axvline(tf, color="#cc0000", linestyle="--", linewidth=1)
-                    top.text(tf, 1.02, " final state", color="#cc0000", va="bottom")
-            fig.tight_layout()
-            target = os.path.join(out, f"mixing_{gname}.png" if len(groups) > 1 else "mixing.png")
-            fig.savefig(target)
-            plt.close(fig)
-            print(target)
+        cols, source = series_columns(a.run_dir, f, groups)
+        t = cols["time"]
+        species = [text(s) for s in f["species/names"][()]] if "species" in f else []
+    print(f"render.py: mixing: {len(t)} samples from {source}", file=sys.stderr)
+    out = pictures_dir(a.run_dir, a.out)
+    for gname in groups:
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), dpi=a.dpi, sharex=True)
+        m = cols[f"{gname}.mixing_index"]
+        top.plot(t, m, color="k")
+        top.set_ylabel("Lacey mixing index")
+        top.set_ylim(-0.05, 1.1)
+        top.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
+        top.set_title(f"{os.path.basename(os.path.abspath(a.run_dir))}: segregation ({gname})")
+        colours = species_colours(species)
+        for k, s in enumerate(species):
+            key = f"{gname}.mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", s)
+            if key in cols:
+                bottom.plot(t, cols[key], color=colours[k], label=s)
+        bottom.set_ylabel("mean height / bed height")
+        bottom.set_xlabel("t [s]")
+        bottom.set_ylim(0, 1)
+        bottom.legend(loc="best")
+        final = cols.get(f"{gname}.final_state_time")
+        if final is not None and len(final):
+            tf = float(final[-1])
+            if math.isfinite(tf):
+                for ax in (top, bottom):
+                    ax.axvline(tf, color="#cc0000", linestyle="--", linewidth=1)
+                top.text(tf, 1.02, " final state", color="#cc0000", va="bottom")
+        bottom.text(0.99, 0.02, f"{len(t)} samples from {os.path.basename(source)}", transform=bottom.transAxes,
+                    ha="right", va="bottom", fontsize=8, color="#555555")
+        fig.tight_layout()
+        target = os.path.join(out, f"mixing_{gname}.png" if len(groups) > 1 else "mixing.png")
+        fig.savefig(target)
+        plt.close(fig)
+        print(target)
 
 
 # ---- phase diagram ---------------------------------------------------------------

@@ -38,7 +38,8 @@ components:
          region_max: [1.94 mm, 0.59 mm, 2.5 mm],
          groups: [{{species: glass, count: 300, radius: 55 um}}, {{species: bronze, count: 100, radius: 55 um}}]}}
   seg: {{type: segregation, every: 5, bins: 8}}
-  h5: {{type: hdf5, every: 5, snapshot_every: 2}}
+  h5: {{type: hdf5, every: 10, snapshot_every: 1}}
+  csv: {{type: scalar_series, every: 5}}
   integrator: {{type: velocity_verlet}}
 """
 
@@ -109,6 +110,8 @@ with tempfile.TemporaryDirectory() as tmp:
 
     p = run(["/usr/bin/python3", render, "mixing", run_dir])
     check(p.returncode == 0 and p.stdout.strip().endswith("pictures/mixing.png"), "render.py mixing: " + p.stdout.strip())
+    check("5 samples from " + os.path.join(run_dir, "series.csv") in p.stderr,
+          "mixing from series.csv, which has more rows than the HDF5 file: " + p.stderr.strip())
     if p.returncode == 0:
         check(mpimg.imread(p.stdout.strip()).shape[1] == 840, "mixing plot is 7 in x 120 dpi wide")
 
