@@ -4,19 +4,20 @@
 #
 # Bed: 7,500 bronze and 22,500 glass spheres, radius 55 um with a Gaussian
 # spread of 7.5 um (clipped at 3 sigma), randomly mixed, inserted without
-# overlap over the lowest 19.9 mm of the box and settled to rest before the
-# run (about 6.5 mm high). Box 8.25 mm wide (x), 0.65 mm deep (y).
+# overlap over the lowest 19.9 mm of the box (inside it at any starting
+# phase of the shaking: the core refuses particles through a wall at the
+# start) and settled to rest before the run (about 6.5 mm high). Box 8.25 mm wide (x), 0.65 mm deep (y).
 # Box height 80 mm. The paper does not give it; SPEC asks for a lid that is
-# not part of the physics. Measured (docs/validation.md, row 1): shaken in
-# vacuum at Gamma = 11 with e = 0.97 the bed becomes a granular gas whose
-# top thins out exponentially, about 5x per 10 mm. In a 60 mm box, over
-# 0.1-0.6 s, on average 77 particles were above 30 mm, 15 above 40 mm, 3
-# above 50 mm, and the fastest reached the lid. A 20 mm lid (the first
-# choice, after SPEC's 4-5 mm flight, which is with gas) was reached by the
-# bed's top itself. At 80 mm the extrapolated number above the lid is about
-# 0.02; the reference run's `wall_contacts` measures the lid's share. A
-# scene that shakes less, or has gas that damps the flight, may lower it if
-# it shows the same with `wall_contacts`.
+# not part of the physics. Measured (docs/validation.md, row 1, box height):
+# shaken in vacuum at Gamma = 11 with e = 0.97 the bed is a dense layer under
+# a dilute granular gas that thins out upwards without a hard top. In the
+# 80 mm box over 2 s, on average 30 particles were above 30 mm and 1.4
+# above 60 mm; the lid was touched about six times, single particles, for
+# 3e-6 of the floor's contact time (the vacuum scene's `wall_contacts`).
+# A 20 mm lid (the first choice, after SPEC's 4-5 mm flight, which is with
+# gas) was reached by the bed's top itself. A scene that shakes less, or
+# has gas that damps the flight, may lower the lid if `wall_contacts` shows
+# the same there.
 # Contacts: linear spring-dashpot, k_n = 20 N/m, e = 0.97, b0 = 0.33,
 # mu = 0.1, the same for every species pair and for the walls; k_t is
 # derived, (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e) = 6.425 N/m.
