@@ -290,6 +290,36 @@ TEST(RestartRefuses, NothingIsLeftToRunFromTheLastCheckpoint) {
   for (const auto& [path, v] : h5) EXPECT_TRUE(again.count(path) && same_bits(v, again.at(path))) << path;
 }
 
+// A restart of a restarted run, from a checkpoint the second run wrote before
+// its HDF5 writer's first call (the writer reopens its file lazily): the
+// file is still the run's and must be continued, not started anew (it was,
+// and lost the snapshots before the restart).
+TEST(Restart, TwiceFromACheckpointBeforeTheWritersFirstCallKeepsItsFiles) {
+  std::string text = scene(1);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("checkpoint: {every: 300, keep: 2}", "checkpoint: {every: 100, keep: 20}");
+  replace("h5: {type: hdf5, every: 5, snapshot_every: 30}", "h5: {type: hdf5, every: 300, snapshot_every: 1}");
+  TempDir d;
+  const fs::path file = d.write("scene.yaml", text);
+  const fs::path a = d.path() / "a", b = d.path() / "b";
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + " --output " + q(a)).status, 0);
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + " --output " + q(b)).status, 0);
+  CliResult first = run_cli("run --quiet " + q(file) + " --restart " + q(b / ckpt(300)));
+  ASSERT_EQ(first.status, 0) << first.err;
+  // Its checkpoint at 400 comes before the writer's next call (600).
+  CliResult second = run_cli("run --quiet " + q(file) + " --restart " + q(b / ckpt(400)));
+  ASSERT_EQ(second.status, 0) << second.err;
+  const auto h5a = h5_datasets(a / "particles.h5"), h5b = h5_datasets(b / "particles.h5");
+  EXPECT_EQ(h5a.size(), h5b.size());
+  EXPECT_TRUE(h5a.count("snapshots/000004/position"));  // (calls at 0, 300, ..., 1200)
+  for (const auto& [path, v] : h5a) EXPECT_TRUE(h5b.count(path) && same_bits(v, h5b.at(path))) << path;
+  EXPECT_EQ(gftest::read_file(a / "series.csv"), gftest::read_file(b / "series.csv"));
+}
+
 }  // namespace
 
 namespace {

@@ -257,9 +257,12 @@ class Hdf5Writer final : public Component {
   }
 
   // The file on disk before the checkpoint names its rows and snapshots.
+  // A restarted run that has not reopened its file yet (its first call after
+  // the restart is still to come) has it on disk as of the checkpoint it
+  // started from: that file is still the run's, to be continued.
   void save(CheckpointWriter& w) override {
-    const bool open = file_id_.valid() && !failed_;
-    if (open) flush(true);
+    const bool open = (file_id_.valid() || resume_) && !failed_;
+    if (file_id_.valid() && !failed_) flush(true);
     w.put("open", open);
     w.put("calls", calls_);
     w.put("rows", static_cast<std::int64_t>(rows_));
