@@ -26,8 +26,9 @@ Progress::Progress(bool enabled, double start_time, double end_time, std::int64_
   begin(0);
 }
 
-void Progress::begin(std::size_t particles) {
+void Progress::begin(std::size_t particles, std::int64_t first_step) {
   particles_ = particles;
+  first_step_ = first_step;
   start_ = std::chrono::steady_clock::now();
   next_ = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
 }
@@ -36,8 +37,9 @@ void Progress::print(std::int64_t done, double time, std::chrono::steady_clock::
   next_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double fraction = steps_ > 0 ? static_cast<double>(done) / static_cast<double>(steps_) : 1.0;
-  const double rate = elapsed > 0 ? static_cast<double>(particles_) * static_cast<double>(done) / elapsed : 0.0;
-  const double left = done > 0 ? elapsed * static_cast<double>(steps_ - done) / static_cast<double>(done) : NAN;
+  const auto run = static_cast<double>(done - first_step_);  // steps since the clock started
+  const double rate = elapsed > 0 ? static_cast<double>(particles_) * run / elapsed : 0.0;
+  const double left = run > 0 ? elapsed * static_cast<double>(steps_ - done) / run : NAN;
   char eta[32] = "?";
   if (std::isfinite(left)) {
     const auto s = static_cast<long long>(std::llround(left));

@@ -298,7 +298,7 @@ fs::path Simulation::run() {
   const std::int64_t first_step = step_;
   last_checkpoint_wall_ = std::chrono::steady_clock::now();
   const auto loop_start = std::chrono::steady_clock::now();
-  progress.begin(state_.particles.size());
+  progress.begin(state_.particles.size(), first_step);  // (a restart's rate counts from its checkpoint)
   while (step_ < settings_.steps) {
     step_once();
     checkpoint_if_due(false);

@@ -1,10 +1,14 @@
 // The command line as a user meets it: every kind of bad input gives one
 // clear line and a non-zero exit, no crash, and writes nothing.
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <regex>
+#include <thread>
 
 #include <gtest/gtest.h>
 
+#include "granflow/progress.hpp"
 #include "test_support.hpp"
 
 using gftest::CliResult;
@@ -179,4 +183,32 @@ TEST(Cli, ProgressLinesArePlainWhenNotATerminalAndOffWhenQuiet) {
   expect_clean_failure(bad, "bad progress interval");
   EXPECT_NE(bad.err.find("GRANFLOW_PROGRESS_INTERVAL = 'soon'"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(d.path() / "b")) << "refused before anything was written";
+}
+
+// A restarted run's progress counts its rate and time left from the
+// checkpoint's step, not from step 0 (which claimed 20x the real rate).
+TEST(Progress, RateOfARestartedRunCountsFromItsFirstStep) {
+  ::setenv("GRANFLOW_PROGRESS_INTERVAL", "0.001", 1);
+  std::FILE* out = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  {
+    granflow::Progress p(true, 0.0, 1.0, 1000, out);
+    p.begin(10, 900);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    p.update(950, 0.95);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::rewind(out);
+    char buf[512] = {};
+    ASSERT_NE(std::fgets(buf, sizeof buf, out), nullptr);
+    const std::string line = buf;
+    const auto at = line.find("%), ");
+    ASSERT_NE(at, std::string::npos) << line;
+    const double rate = std::stod(line.substr(at + 4));
+    // 10 particles x 50 steps over at least 20 ms and at most `elapsed`.
+    EXPECT_LE(rate, 10.0 * 50 / 0.02) << line;
+    EXPECT_GE(rate, 10.0 * 50 / elapsed * 0.99) << line;
+  }
+  std::fclose(out);
+  ::unsetenv("GRANFLOW_PROGRESS_INTERVAL");
 }

@@ -17,8 +17,9 @@ class Progress {
   // Reads GRANFLOW_PROGRESS_INTERVAL (seconds > 0); a bad value is an InputError.
   Progress(bool enabled, double start_time, double end_time, std::int64_t steps,
            std::FILE* out = stderr);
-  // Starts the clock (the step loop's): rate and time left are measured from here.
-  void begin(std::size_t particles);
+  // Starts the clock (the step loop's): rate and time left are measured from
+  // here and from `first_step` (the checkpoint's step in a restarted run).
+  void begin(std::size_t particles, std::int64_t first_step = 0);
   // After each step: prints when the interval has passed. Cheap otherwise.
   void update(std::int64_t steps_done, double time) {
     if (!enabled_) return;
@@ -35,7 +36,7 @@ class Progress {
   void print(std::int64_t steps_done, double time, std::chrono::steady_clock::time_point now);
   bool enabled_, terminal_ = false, printed_ = false;
   double start_time_, end_time_, interval_ = 5;
-  std::int64_t steps_;
+  std::int64_t steps_, first_step_ = 0;
   std::size_t particles_;
   std::FILE* out_;
   std::chrono::steady_clock::time_point start_, next_;
