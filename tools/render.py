@@ -203,20 +203,20 @@ def series_columns(run_dir, f, groups):
     file, or from RUN_DIR/series.csv (scalar_series) when that has more rows
     (the CSV writer often runs at the analysis's rate, the HDF5 writer at the
     snapshots'). Returns (columns, source)."""
+    csv_path = os.path.join(run_dir, "series.csv")
+    if os.path.isfile(csv_path):
+        with open(csv_path, newline="") as fh:
+            rows = list(csv.reader(fh))
+        if len(rows) > 1 and "time" in rows[0] and len(rows) - 1 > f["series/time"].shape[0]:
+            head = rows[0]
+            if all(f"{g}.mixing_index" in head for g in groups):
+                data = np.array([[float(x) if x else np.nan for x in r] for r in rows[1:] if len(r) == len(head)])
+                return {h: data[:, k] for k, h in enumerate(head)}, csv_path
     cols = {"time": np.asarray(f["series/time"])}
     for gname in groups:
         for key, d in f["series"][gname].items():
             if isinstance(d, h5py.Dataset) and d.ndim == 1:
                 cols[f"{gname}.{key}"] = np.asarray(d)
-    csv_path = os.path.join(run_dir, "series.csv")
-    if os.path.isfile(csv_path):
-        with open(csv_path, newline="") as fh:
-            rows = list(csv.reader(fh))
-        if len(rows) > 1 and "time" in rows[0] and len(rows) - 1 > len(cols["time"]):
-            head = rows[0]
-            if all(f"{g}.mixing_index" in head for g in groups):
-                data = np.array([[float(x) if x else np.nan for x in r] for r in rows[1:] if len(r) == len(head)])
-                return {h: data[:, k] for k, h in enumerate(head)}, csv_path
     return cols, f.filename
 
 

@@ -92,14 +92,9 @@ const DiagnosticSeries* Diagnostics::find(const std::string& name) const {
   return nullptr;
 }
 
-void Diagnostics::restore_vector(Handle h, double time, std::vector<double> values, std::int64_t count) {
-  auto& v = vectors_.at(h);
-  if (values.size() != v.values.size())
-    throw std::logic_error("restore_vector: " + v.name() + " has " + std::to_string(v.values.size()) + " entries, not " +
-                           std::to_string(values.size()));
-  v.time = time;
-  v.values = std::move(values);
-  v.count = count;
+void Diagnostics::restore_vector(Handle h, double time, const std::vector<double>& values, std::int64_t count) {
+  publish_vector(h, time, values);  // (its checks: the handle and the length)
+  vectors_[h].count = count;
 }
 
 }  // namespace granflow

@@ -149,9 +149,6 @@ void Simulation::setup_only() {
   set_up_ = true;
 }
 
-// Runs the scene with the clock held at start_time (boundaries still) until
-// the fastest particle is slower than settle.speed, then puts every particle
-// at rest and evaluates the forces of the resting bed for the first step.
 // Refuses a start with particles placed through a wall, as the walls stand
 // at the start (a vibrating box is already offset by z(0) = A sin(phase)):
 // the wall would fire them off at tens of m/s. A settled bed from a file
@@ -193,6 +190,9 @@ void Simulation::check_start_inside_walls() const {
   }
 }
 
+// Runs the scene with the clock held at start_time (boundaries still) until
+// the fastest particle is slower than settle.speed, then puts every particle
+// at rest and evaluates the forces of the resting bed for the first step.
 void Simulation::settle() {
   const auto& cfg = settings_.settle;
   const double ratio = cfg.max_time / settings_.time_step;  // (a whole number of steps when it is one, up to round-off)
@@ -207,17 +207,16 @@ void Simulation::settle() {
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t steps = 0;
   double speed = 0;
-  {
-    do {  // (a first check only after one interval: particles inserted at rest are not a resting bed)
-      if (steps >= max_steps)
-        throw RunError("the bed did not come to rest within simulation: settle: max_time = " + number_text(cfg.max_time) +
-                       " s (" + std::to_string(steps) + " steps): the fastest particle still moves at " +
-                       number_text(speed) + " m/s, above settle.speed = " + number_text(cfg.speed) +
-                       " m/s; raise max_time, or speed if that motion is acceptable. Nothing was written.");
-      for (std::int64_t k = 0; k < cfg.check_every && steps < max_steps; ++k, ++steps) step_once(true);
-      speed = fastest();
-    } while (!(speed < cfg.speed));
-  }
+  do {  // (a first check only after one interval: particles inserted at rest are not a resting bed)
+    if (steps >= max_steps)
+      throw RunError("the bed did not come to rest within simulation: settle: max_time = " + number_text(cfg.max_time) +
+                     " s (" + std::to_string(steps) + " steps): the fastest particle still moves at " +
+                     number_text(speed) + " m/s, above settle.speed = " + number_text(cfg.speed) +
+                     " m/s; raise max_time, or speed if that motion is acceptable. Nothing was written.");
+    for (std::int64_t k = 0; k < cfg.check_every && steps < max_steps; ++k, ++steps) step_once(true);
+    speed = fastest();
+  } while (!(speed < cfg.speed));
+  // (set by setup_only, with the force evaluation before settling)
   scheduler_.set_settling(false);
   auto& P = state_.particles;
   std::fill_n(P.velocity(), P.size(), Vec3::Zero());

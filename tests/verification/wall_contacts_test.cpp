@@ -16,10 +16,9 @@ using namespace granflow;
 namespace {
 
 double series_value(const State& st, const std::string& name) {
-  for (const auto& s : st.diagnostics.series())
-    if (s.name() == name) return s.value;
-  ADD_FAILURE() << "no series " << name;
-  return NAN;
+  const DiagnosticSeries* s = st.diagnostics.find(name);
+  if (!s) ADD_FAILURE() << "no series " << name;
+  return s ? s->value : NAN;
 }
 
 }  // namespace

@@ -89,8 +89,8 @@ class Diagnostics {
     s.value = value;
     s.count = count;
   }
-  // The same for a vector series; throws std::logic_error on a length mismatch.
-  void restore_vector(Handle h, double time, std::vector<double> values, std::int64_t count);
+  // The same for a vector series; throws std::logic_error as publish_vector does.
+  void restore_vector(Handle h, double time, const std::vector<double>& values, std::int64_t count);
 
  private:
   void check_new(const std::string& source, const std::string& quantity, const std::string& unit) const;

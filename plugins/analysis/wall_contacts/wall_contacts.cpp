@@ -108,8 +108,6 @@ class WallContacts final : public Component {
                           d.declare(instance_, n + "_contact_time", "s",
                                     "particle-seconds in contact with wall " + n + " since the run started")});
     }
-    names_.clear();
-    for (std::size_t k : walls_) names_.push_back(walls[k].name);
     if (loaded_) {
       const std::size_t m = walls_.size();
       if (contact_time_.size() != m || clearance_min_.size() != m || peak_.size() != m || last_.size() != m)
@@ -167,7 +165,8 @@ class WallContacts final : public Component {
     last_step_ = ctx.step;
     std::string line = "wall_contacts (" + instance_ + "):";
     for (std::size_t k = 0; k < walls_.size(); ++k)
-      line += std::string(k ? ";" : "") + " " + names_[k] + " contact time " + number_text(contact_time_[k]) +
+      line += std::string(k ? ";" : "") + " " + ctx.state.walls[walls_[k]].name + " contact time " +
+              number_text(contact_time_[k]) +
               " particle-s, at most " + std::to_string(peak_[k]) + " touching, closest approach " +
               number_text(clearance_min_[k]) + " m";
     std::cout << line << " (" << samples_ << " samples)\n";
@@ -179,7 +178,6 @@ class WallContacts final : public Component {
   std::string instance_;
   Parameters params_;
   std::vector<std::size_t> walls_;
-  std::vector<std::string> names_;
   std::vector<Handles> handles_;
   std::vector<double> contact_time_, clearance_min_;
   std::vector<std::int64_t> peak_, last_;
