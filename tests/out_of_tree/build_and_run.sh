@@ -11,5 +11,9 @@ cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" >"$work/configure.log"
 cmake --build "$work/build" -j2 >"$work/build.log"
 test -f "$work/build/granflow_stokes_drag.so"
-GRANFLOW_PLUGIN_PATH="$work/build" "$work/prefix/bin/granflow" plugins | grep -q "stokes_drag  \[drag\]"
+# (the listing is captured first: `| grep -q` closes the pipe at the match, and
+# under pipefail the listing's later writes then fail with SIGPIPE once it
+# is longer than one stdio buffer, 4 KB, as it became with long paths)
+listing=$(GRANFLOW_PLUGIN_PATH="$work/build" "$work/prefix/bin/granflow" plugins)
+grep -q "stokes_drag  \[drag\]" <<<"$listing"
 ctest --test-dir "$work/build" --output-on-failure
