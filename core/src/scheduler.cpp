@@ -33,6 +33,13 @@ void Scheduler::account(std::size_t row, Stage s, std::chrono::steady_clock::dur
   (settling_ ? r.settle_calls : r.calls)[k] += 1;
 }
 
+bool Scheduler::due(Stage s, std::int64_t step_index) const {
+  const std::int64_t counter = after_clock(s) ? step_index + 1 : step_index;
+  for (const Entry& e : entries_)
+    if ((e.stages & bit(s)) && counter % e.every == 0) return true;
+  return false;
+}
+
 void Scheduler::run_stage(Stage s, RunContext& ctx, std::int64_t step_index) {
   const bool once = s == Stage::setup || s == Stage::finish;
   const std::int64_t counter = after_clock(s) ? step_index + 1 : step_index;

@@ -34,7 +34,7 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
   state_.species = r.species;
   state_.species_acceleration.assign(static_cast<std::size_t>(state_.species.size()), Vec3::Zero());
   for (auto& c : r.components) {
-    BuildContext b{c.instance, c.info->name, state_.species, settings_};
+    BuildContext b{c.instance, c.info->name, state_.species, settings_, c.every};
     scheduler_.add({c.instance, c.info->name, instantiate(*c.info, c.params, b), c.info->stages, c.every});
     if (c.info->family == "integrator" && (c.info->stages & bit(Stage::initial_integrate))) positions_lead_ = true;
   }
@@ -127,6 +127,14 @@ void Simulation::initial_forces(bool settling) {
   ctx.settling = settling;
   clear_forces();
   update_neighbors();
+  // The gas forces of the starting state (the gas as its solver set it up),
+  // held until the first gas step. None while the bed settles: the gas does
+  // not step then (the clock stands still), and a resting bed in still gas
+  // feels only buoyancy.
+  if (state_.gas.active && !settling) {
+    scheduler_.run_core("gas coupling: voidage and drag", Stage::gas_step, [&] { couple_particles_to_gas(state_); });
+    scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_); });
+  }
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
@@ -138,6 +146,9 @@ void Simulation::setup_only() {
     settings_.run_info.start_time = iso8601_utc(std::chrono::system_clock::now());
   RunContext ctx = context();
   scheduler_.run_stage(Stage::setup, ctx, 0);
+  if (state_.gas.closure && !state_.gas.active)
+    throw RunError("drag closure '" + state_.gas.closure_instance +
+                   "' is in a scene without a gas solver: add a `gas` component (e.g. compressible_gas) or remove it");
   // Writers fix their columns at their first call, after this.
   state_.diagnostics.close_declarations();
   // (the contact laws learn the walls here; with settling, this is its first step)
@@ -266,7 +277,14 @@ void Simulation::step_once(bool settling) {
   time_ = settings_.start_time + static_cast<double>(step_) * settings_.time_step;
   ctx.time = ctx.velocity_time = time_;
   ctx.step = step_;
+  // The gas step: the core spreads the particles to the grid (voidage, drag
+  // coefficient and source), the gas solver advances the gas, the core sets
+  // the particles' gas forces for the next gas interval (granflow/gas.hpp).
+  const bool gas_due = state_.gas.active && scheduler_.due(Stage::gas_step, index);
+  if (gas_due)
+    scheduler_.run_core("gas coupling: voidage and drag", Stage::gas_step, [&] { couple_particles_to_gas(state_); });
   scheduler_.run_stage(Stage::gas_step, ctx, index);
+  if (gas_due) scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_); });
   scheduler_.run_stage(Stage::post_step, ctx, index);
   scheduler_.run_stage(Stage::output, ctx, index);
 }

@@ -119,6 +119,20 @@ CheckpointData Simulation::capture() {
 
   w.put("species_acceleration", flat(state_.species_acceleration.data(), state_.species_acceleration.size()), 3);
 
+  // The gas: the held gas force per particle (in array order) and every grid
+  // field by name (the gas solver's own fields too, e.g. its gas mass).
+  if (!state_.gas.force.empty()) w.put("gas/force", flat(state_.gas.force.data(), state_.gas.force.size()), 3);
+  if (state_.grid) {
+    const GridFields& g = *state_.grid;
+    const auto names = g.names();
+    w.put("grid/names", joined(names));
+    for (const auto& name : names) {
+      const int f = g.find(name);
+      w.put("grid/fields/" + name, flat(g.data(f), g.spec().cell_count() * static_cast<std::size_t>(g.components(f))),
+            static_cast<std::size_t>(g.components(f)));
+    }
+  }
+
   const NeighborList& nl = state_.neighbors;
   w.put("neighbors/first", std::vector<std::uint32_t>(nl.first(), nl.first() + nl.size()));
   w.put("neighbors/second", std::vector<std::uint32_t>(nl.second(), nl.second() + nl.size()));
@@ -335,9 +349,11 @@ void Simulation::restore(const fs::path& file) {
     const auto &wp = core.numbers("walls/point"), &wn = core.numbers("walls/normal"), &wv = core.numbers("walls/velocity");
     if (wp.size() != 3 * names.size() || wn.size() != wp.size() || wv.size() != wp.size())
       throw core.error("the walls' arrays have the wrong length");
+    std::vector<Wall> set_up = std::move(state_.walls);  // (their rest places and travel, from setup)
     state_.walls.assign(names.size(), Wall{});
     for (std::size_t k = 0; k < names.size(); ++k) {
       Wall& wall = state_.walls[k];
+      if (k < set_up.size() && set_up[k].name == names[k]) wall.rest = set_up[k].rest, wall.travel = set_up[k].travel;
       wall.name = names[k];
       wall.point = Vec3(wp[3 * k], wp[3 * k + 1], wp[3 * k + 2]);
       wall.normal = Vec3(wn[3 * k], wn[3 * k + 1], wn[3 * k + 2]);
@@ -354,6 +370,28 @@ void Simulation::restore(const fs::path& file) {
     if (a.size() != 3 * state_.species_acceleration.size()) throw core.error("'species_acceleration' has the wrong length");
     for (std::size_t s = 0; s < state_.species_acceleration.size(); ++s)
       state_.species_acceleration[s] = Vec3(a[3 * s], a[3 * s + 1], a[3 * s + 2]);
+  }
+  if (core.has("gas/force")) {
+    const auto& f = core.numbers("gas/force");
+    if (f.size() != 3 * n) throw core.error("'gas/force' has the wrong length");
+    state_.gas.force.resize(n);
+    if (n) std::memcpy(state_.gas.force.data(), f.data(), f.size() * sizeof(double));
+  } else {
+    state_.gas.force.clear();
+  }
+  if (state_.grid.has_value() != core.has("grid/names"))
+    throw core.error(state_.grid ? "this scene has a gas grid and the checkpoint none" : "the checkpoint has a gas grid and this scene none");
+  if (state_.grid) {
+    GridFields& g = *state_.grid;
+    if (lines(core.text("grid/names")) != g.names())
+      throw core.error("the checkpoint's grid fields (" + core.text("grid/names") + ") are not this scene's");
+    for (const auto& name : g.names()) {
+      const int f = g.find(name);
+      const auto& v = core.numbers("grid/fields/" + name);
+      if (v.size() != g.spec().cell_count() * static_cast<std::size_t>(g.components(f)))
+        throw core.error("grid field '" + name + "' has the wrong length");
+      std::copy(v.begin(), v.end(), g.data(f));
+    }
   }
   {
     const auto& xb = core.numbers("neighbors/positions_at_build");

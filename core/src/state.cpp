@@ -160,6 +160,7 @@ std::size_t State::add_particle(int s, double radius, const Vec3& x, const Vec3&
   particles.mass_gas()[i] = sp.density_gas * volume;
   // Solid sphere: I = 2/5 m r^2, with the mass collisions see.
   particles.inertia()[i] = 0.4 * particles.mass_collision()[i] * radius * radius;
+  if (!gas.force.empty()) gas.force.resize(particles.size(), Vec3::Zero());
   return i;
 }
 
@@ -197,6 +198,11 @@ void State::reorder(const std::vector<std::uint32_t>& order, int threads) {
     wall_history.swap(spare_wall_history_);
   }
   contact_history.renumber(old_to_new);
+  if (gas.force.size() == n) {  // the held gas forces follow their particles
+    std::vector<Vec3> g(n);
+    for (std::size_t k = 0; k < n; ++k) g[k] = gas.force[order[k]];
+    gas.force.swap(g);
+  }
 }
 
 std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
@@ -210,6 +216,8 @@ std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
     b.point = hi;
     a.normal = Vec3::Unit(d);
     b.normal = -Vec3::Unit(d);
+    a.rest = lo;
+    b.rest = hi;
     w.push_back(a);
     w.push_back(b);
   }

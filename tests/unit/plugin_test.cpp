@@ -36,7 +36,7 @@ TEST(Plugins, BuiltInPluginsLoadByNameAndRegisterTheirComponents) {
   ASSERT_NE(g, nullptr);
   EXPECT_EQ(g->family, "force");
   EXPECT_EQ(g->plugin, "gravity");
-  EXPECT_EQ(g->stages, bit(Stage::pre_force));
+  EXPECT_EQ(g->stages, bit(Stage::setup) | bit(Stage::pre_force));  // (setup: it records g for the gas)
   EXPECT_EQ(&l.load("gravity"), &r);  // loading twice is a no-op
   auto avail = l.available();
   for (const char* n : {"gravity", "symplectic_euler", "velocity_verlet", "particle_list", "lattice", "scalar_series"})

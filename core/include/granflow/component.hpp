@@ -84,6 +84,9 @@ struct BuildContext {
   std::string type;      // the registered component name
   const SpeciesTable& species;
   const RunSettings& settings;
+  // The component's own rate in particle steps (its `every`, or `interval`
+  // / time_step, or the type's default): a gas solver's step is every * dt.
+  long long every = 1;
 };
 
 // The shortest contact time a component's model allows with the particles

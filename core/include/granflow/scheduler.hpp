@@ -25,6 +25,8 @@ class Scheduler {
   void add(Entry e);
   const std::vector<Entry>& entries() const { return entries_; }
 
+  // True when some component of stage `s` is due at `step_index`.
+  bool due(Stage s, std::int64_t step_index) const;
   // Runs one stage for all components due at `step_index` (see stages.hpp).
   void run_stage(Stage s, RunContext& ctx, std::int64_t step_index);
   // Times work the core itself does (clearing forces) under its own row.

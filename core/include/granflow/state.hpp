@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "granflow/diagnostics.hpp"
+#include "granflow/gas.hpp"
 #include "granflow/neighbors.hpp"
 #include "granflow/parameters.hpp"
 #include "granflow/particles.hpp"
@@ -102,6 +103,16 @@ struct GridSpec {
     return static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(cells[1]) *
            static_cast<std::size_t>(cells[2]);
   }
+  // Cell (i, j, k) is entry i + nx (j + ny k): x fastest.
+  std::size_t index(int i, int j, int k) const {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(cells[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
+  }
+  Vec3 centre(int i, int j, int k) const {
+    return origin + Vec3((i + 0.5) * spacing.x(), (j + 0.5) * spacing.y(), (k + 0.5) * spacing.z());
+  }
+  double cell_volume() const { return spacing.x() * spacing.y() * spacing.z(); }
+  Vec3 extent() const { return Vec3(cells[0] * spacing.x(), cells[1] * spacing.y(), cells[2] * spacing.z()); }
 };
 
 class GridFields {
@@ -134,6 +145,11 @@ struct Wall {
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();  // unit, pointing into the domain
   Vec3 velocity = Vec3::Zero(); // enters the contact force
+  // Where the wall stands at rest and how far it can move from there either
+  // way (a vibrating box: (0, 0, A)), for components that must cover its
+  // whole travel (a gas grid); set by the boundary component at setup.
+  Vec3 rest = Vec3::Zero();
+  Vec3 travel = Vec3::Zero();
 };
 
 // The six faces of an axis-aligned box [lo, hi], named x_lo, x_hi, y_lo, ...
@@ -159,6 +175,11 @@ struct State {
   std::vector<Vec3> species_acceleration;
   ContactHistory contact_history;
   std::optional<GridFields> grid;
+  // The gas coupling (granflow/gas.hpp): unused without a gas solver.
+  GasCoupling gas;
+  // The scene's gravitational acceleration, set by a gravity component at
+  // setup (the gas feels it too); zero without one.
+  Vec3 gravity = Vec3::Zero();
   std::int64_t next_id = 0;
   std::vector<double> spare_wall_history_;  // reorder's buffer when there are no contact bits
   // Scalar time series published by analysis components for the writers.
@@ -176,20 +197,32 @@ struct State {
 };
 
 // The arrays an integrator pass reads and writes, fetched once per call:
-// acceleration of particle i is f[i] / m[i] + acc[s[i]] (the per-species terms).
+// acceleration of particle i is
+//     f[i] / m[i] + fg[i] / mg[i] + acc[s[i]]
+// (contact and other forces on the collisional mass, the gas force on the gas
+// mass, SPEC §6; the per-species terms such as gravity). fg is null in a
+// scene without gas: the pass then reads nothing more than before.
 struct IntegrationView {
   explicit IntegrationView(State& st)
       : n(st.particles.size()), x(st.particles.position()), v(st.particles.velocity()),
         w(st.particles.angular_velocity()), f(st.particles.force()), t(st.particles.torque()),
         m(st.particles.mass_collision()), I(st.particles.inertia()), s(st.particles.species()),
-        acc(st.species_acceleration.data()) {}
-  Vec3 acceleration(std::size_t i) const { return f[i] / m[i] + acc[s[i]]; }
+        acc(st.species_acceleration.data()),
+        fg(st.gas.force.size() == st.particles.size() && n > 0 ? st.gas.force.data() : nullptr),
+        mg(st.particles.mass_gas()) {}
+  Vec3 acceleration(std::size_t i) const {
+    Vec3 a = f[i] / m[i] + acc[s[i]];
+    if (fg) a += fg[i] / mg[i];
+    return a;
+  }
   std::size_t n;
   Vec3 *x, *v, *w;
   const Vec3 *f, *t;
   const double *m, *I;
   const std::int32_t* s;
   const Vec3* acc;
+  const Vec3* fg;
+  const double* mg;
 };
 
 }  // namespace granflow

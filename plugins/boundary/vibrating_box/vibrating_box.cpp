@@ -46,7 +46,10 @@ class VibratingBox final : public Component {
       if (!ctx.state.walls.empty()) throw RunError("vibrating_box: the scene already has walls; use one box component");
       ctx.state.walls = box_walls(lo_, hi_);
       base_.clear();
-      for (const auto& w : ctx.state.walls) base_.push_back(w.point);
+      for (auto& w : ctx.state.walls) {
+        base_.push_back(w.point);
+        w.travel = Vec3(0, 0, amplitude_);
+      }
     }
     // Position at the time of the particles' positions, velocity at the time
     // of their velocities (they differ by dt/2 under velocity Verlet).

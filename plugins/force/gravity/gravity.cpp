@@ -6,7 +6,8 @@
 // per species s (SPEC §6, mass splitting: Zeilstra et al., PRE 77, 031309),
 // with an optional extra factor f_s per species (default 1; f = 0 switches
 // gravity off for that species). Declared as a per-species term that the
-// integrator adds in its own pass (no pass over the particles here).
+// integrator adds in its own pass (no pass over the particles here). At
+// setup it records g in the state: the gas feels gravity too (SPEC §3).
 #include <granflow/plugin.hpp>
 
 using namespace granflow;
@@ -24,10 +25,10 @@ class Gravity final : public Component {
     s.list_of_blocks("species_factors", f).describe("per-species factors (unlisted species: 1)");
     return s;
   }
-  static StageMask stages() { return bit(Stage::pre_force); }
+  static StageMask stages() { return bit(Stage::setup) | bit(Stage::pre_force); }
 
-  Gravity(const Parameters& p, const BuildContext& b) {
-    const Vec3 g = p.vec3("g");
+  Gravity(const Parameters& p, const BuildContext& b) : g_(p.vec3("g")) {
+    const Vec3 g = g_;
     std::vector<double> factor(static_cast<std::size_t>(b.species.size()), 1.0);
     if (p.has("species_factors")) {
       for (const auto& item : p.blocks("species_factors")) {
@@ -41,11 +42,16 @@ class Gravity final : public Component {
     }
   }
 
-  void run(Stage, RunContext& ctx) override {
+  void run(Stage stage, RunContext& ctx) override {
+    if (stage == Stage::setup) {
+      ctx.state.gravity = g_;
+      return;
+    }
     for (std::size_t s = 0; s < accel_.size(); ++s) ctx.state.species_acceleration[s] += accel_[s];
   }
 
  private:
+  Vec3 g_;
   std::vector<Vec3> accel_;
 };
 

@@ -1,0 +1,265 @@
+// The gas-particle coupling loop shared by every drag closure and gas solver
+// (the contract and its equations are in granflow/gas.hpp; SPEC §4).
+//
+// Sums over particles run in particle order on one thread: the spread is a
+// scatter to a few thousand cells, cheap next to the particle step, and a
+// fixed order keeps runs identical run to run.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "granflow/errors.hpp"
+#include "granflow/gas.hpp"
+#include "granflow/parallel.hpp"
+#include "granflow/state.hpp"
+
+namespace granflow {
+
+DragClosure::~DragClosure() = default;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+GasFieldIds ids_of(const GridFields& g, bool must) {
+  GasFieldIds id;
+  id.voidage = g.find(gas_field::kVoidage);
+  id.velocity = g.find(gas_field::kVelocity);
+  id.pressure = g.find(gas_field::kPressure);
+  id.pressure_gradient = g.find(gas_field::kPressureGradient);
+  id.density = g.find(gas_field::kDensity);
+  id.open_fraction = g.find(gas_field::kOpenFraction);
+  id.drag_coefficient = g.find(gas_field::kDragCoefficient);
+  id.momentum_source = g.find(gas_field::kMomentumSource);
+  id.drag = g.find(gas_field::kDrag);
+  if (must && (id.voidage < 0 || id.velocity < 0 || id.pressure < 0 || id.pressure_gradient < 0 || id.density < 0 ||
+               id.open_fraction < 0 || id.drag_coefficient < 0 || id.momentum_source < 0 || id.drag < 0))
+    throw std::logic_error("the gas grid lacks the standard fields (call add_gas_fields when making it)");
+  return id;
+}
+
+// Weights along one axis: the two centres around coordinate s (in cells,
+// centres at 0.5, 1.5, ...), folded onto the edge cells beyond the grid.
+inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
+  const double c = s - 0.5;
+  if (n <= 1 || c <= 0) {
+    i0 = i1 = 0;
+    f = 0;
+    return;
+  }
+  if (c >= n - 1) {
+    i0 = i1 = n - 1;
+    f = 0;
+    return;
+  }
+  i0 = static_cast<int>(std::floor(c));
+  i1 = i0 + 1;
+  f = c - i0;
+}
+
+template <int C>
+inline void gather(const double* field, const CellWeights& w, double* out) {
+  for (int c = 0; c < C; ++c) out[c] = 0;
+  for (int k = 0; k < w.n; ++k)
+    for (int c = 0; c < C; ++c) out[c] += w.w[k] * field[static_cast<std::size_t>(w.cell[k]) * C + c];
+}
+}  // namespace
+
+GasFieldIds add_gas_fields(GridFields& g) {
+  const std::size_t n = g.spec().cell_count();
+  g.add(gas_field::kVoidage, 1);
+  g.add(gas_field::kVelocity, 3);
+  g.add(gas_field::kPressure, 1);
+  g.add(gas_field::kPressureGradient, 3);
+  g.add(gas_field::kDensity, 1);
+  g.add(gas_field::kOpenFraction, 1);
+  g.add(gas_field::kDragCoefficient, 1);
+  g.add(gas_field::kMomentumSource, 3);
+  g.add(gas_field::kDrag, 3);
+  GasFieldIds id = ids_of(g, true);
+  std::fill_n(g.data(id.voidage), n, 1.0);
+  std::fill_n(g.data(id.open_fraction), n, 1.0);
+  return id;
+}
+
+GasFieldIds find_gas_fields(const GridFields& g) { return ids_of(g, true); }
+
+void cell_weights(const GridSpec& spec, const Vec3& x, const std::uint32_t* merge, CellWeights& out) {
+  int i[2], j[2], k[2];
+  double fx, fy = 0, fz;
+  axis_weights((x.x() - spec.origin.x()) / spec.spacing.x(), spec.cells[0], i[0], i[1], fx);
+  axis_weights((x.z() - spec.origin.z()) / spec.spacing.z(), spec.cells[2], k[0], k[1], fz);
+  if (spec.dimensions == 3) axis_weights((x.y() - spec.origin.y()) / spec.spacing.y(), spec.cells[1], j[0], j[1], fy);
+  else j[0] = j[1] = 0;
+  const double wx[2] = {1 - fx, fx}, wy[2] = {1 - fy, fy}, wz[2] = {1 - fz, fz};
+  const int ny = spec.dimensions == 3 ? 2 : 1;
+  out.n = 0;
+  for (int c = 0; c < 2; ++c)
+    for (int b = 0; b < ny; ++b)
+      for (int a = 0; a < 2; ++a) {
+        auto cell = static_cast<std::uint32_t>(spec.index(i[a], j[b], k[c]));
+        if (merge) cell = merge[cell];
+        out.cell[out.n] = cell;
+        out.w[out.n] = wx[a] * (spec.dimensions == 3 ? wy[b] : 1.0) * wz[c];
+        ++out.n;
+      }
+}
+
+void merge_cut_cells(const GridSpec& spec, const double* open, double min_open, std::vector<std::uint32_t>& merge) {
+  const int nx = spec.cells[0], ny = spec.cells[1], nz = spec.cells[2];
+  merge.resize(spec.cell_count());
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      for (int k = 0; k < nz; ++k) {
+        const std::size_t c = spec.index(i, j, k);
+        merge[c] = static_cast<std::uint32_t>(c);
+        if (open[c] >= min_open) continue;
+        for (int d = 1; d < nz; ++d) {  // nearest open cell of the column, upwards first
+          if (k + d < nz && open[spec.index(i, j, k + d)] >= min_open) {
+            merge[c] = static_cast<std::uint32_t>(spec.index(i, j, k + d));
+            break;
+          }
+          if (k - d >= 0 && open[spec.index(i, j, k - d)] >= min_open) {
+            merge[c] = static_cast<std::uint32_t>(spec.index(i, j, k - d));
+            break;
+          }
+        }
+      }
+}
+
+void update_open_fraction(State& st) {
+  GridFields& g = *st.grid;
+  const GridSpec& spec = g.spec();
+  double* alpha = g.data(find_gas_fields(g).open_fraction);
+  Vec3 lo = Vec3::Constant(-1e300), hi = Vec3::Constant(1e300);
+  for (const Wall& w : st.walls) {
+    int axis = -1;
+    for (int d = 0; d < 3; ++d)
+      if (std::fabs(std::fabs(w.normal[d]) - 1) < 1e-12) axis = d;
+    if (axis < 0)
+      throw RunError("wall " + w.name + " is not normal to x, y or z: the gas grid's cut cells need axis-aligned walls");
+    if (w.normal[axis] > 0) lo[axis] = std::max(lo[axis], w.point[axis]);
+    else hi[axis] = std::min(hi[axis], w.point[axis]);
+  }
+  std::vector<double> f[3];
+  for (int d = 0; d < 3; ++d) {
+    f[d].resize(static_cast<std::size_t>(spec.cells[d]));
+    for (int i = 0; i < spec.cells[d]; ++i) {
+      const double a = spec.origin[d] + i * spec.spacing[d], b = a + spec.spacing[d];
+      f[d][static_cast<std::size_t>(i)] = std::clamp((std::min(b, hi[d]) - std::max(a, lo[d])) / spec.spacing[d], 0.0, 1.0);
+    }
+  }
+  for (int k = 0; k < spec.cells[2]; ++k)
+    for (int j = 0; j < spec.cells[1]; ++j)
+      for (int i = 0; i < spec.cells[0]; ++i)
+        alpha[spec.index(i, j, k)] = f[0][static_cast<std::size_t>(i)] * f[1][static_cast<std::size_t>(j)] * f[2][static_cast<std::size_t>(k)];
+}
+
+void couple_particles_to_gas(State& st) {
+  update_open_fraction(st);
+  GridFields& g = *st.grid;
+  const GridSpec& spec = g.spec();
+  const GasFieldIds id = find_gas_fields(g);
+  GasCoupling& gc = st.gas;
+  const std::size_t n = st.particles.size(), cells = spec.cell_count();
+  const Vec3* x = st.particles.position();
+  const Vec3* v = st.particles.velocity();
+  const double* r = st.particles.radius();
+  const double* alpha = g.data(id.open_fraction);
+
+  merge_cut_cells(spec, alpha, gc.min_open_fraction, gc.merge);
+  gc.weights.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cell_weights(spec, x[i], gc.merge.data(), gc.weights[i]);
+
+  // Voidage: particle volume per open volume of the (merged) cell.
+  double* eps = g.data(id.voidage);
+  std::vector<double> open_volume(cells, 0.0);
+  std::fill_n(eps, cells, 0.0);  // (solid volume first)
+  for (std::size_t c = 0; c < cells; ++c) open_volume[gc.merge[c]] += alpha[c] * spec.cell_volume();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
+    const CellWeights& w = gc.weights[i];
+    for (int k = 0; k < w.n; ++k) eps[w.cell[k]] += w.w[k] * vol;
+  }
+  for (std::size_t c = 0; c < cells; ++c)
+    if (gc.merge[c] == c)
+      eps[c] = open_volume[c] > 0 ? std::clamp(1.0 - eps[c] / open_volume[c], gc.min_voidage, 1.0) : 1.0;
+  for (std::size_t c = 0; c < cells; ++c)
+    if (gc.merge[c] != c) eps[c] = eps[gc.merge[c]];
+
+  // The closure's coefficient at each particle.
+  const double* u = g.data(id.velocity);
+  const double* rho = g.data(id.density);
+  const double mu = gc.viscosity;
+  gc.beta.assign(n, 0.0);
+  if (gc.closure) {
+    gc.inputs.resize(n);
+    gc.corrections.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const CellWeights& w = gc.weights[i];
+      double e, rg, ug[3];
+      gather<1>(eps, w, &e);
+      gather<1>(rho, w, &rg);
+      gather<3>(u, w, ug);
+      const double slip = std::sqrt((ug[0] - v[i].x()) * (ug[0] - v[i].x()) + (ug[1] - v[i].y()) * (ug[1] - v[i].y()) +
+                                    (ug[2] - v[i].z()) * (ug[2] - v[i].z()));
+      const double d = 2 * r[i], ec = std::clamp(e, gc.min_voidage, 1.0);
+      gc.inputs[i] = DragInput{ec, d * rg * ec * slip / mu, d, mu};
+    }
+    gc.closure->coefficients(gc.inputs.data(), gc.corrections.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double F = gc.corrections[i];
+      if (!std::isfinite(F) || F < 0)
+        throw RunError("drag closure '" + gc.closure_instance + "' gave F = " + std::to_string(F) +
+                       " at voidage " + std::to_string(gc.inputs[i].voidage) + ", Re " +
+                       std::to_string(gc.inputs[i].reynolds) + " (particle id " +
+                       std::to_string(st.particles.id()[i]) + "); a closure must be finite and non-negative");
+      gc.beta[i] = 3 * kPi * mu * (2 * r[i]) * F;
+    }
+  }
+
+  // Implicit coefficient and source of the gas momentum equation.
+  double* B = g.data(id.drag_coefficient);
+  double* M = g.data(id.momentum_source);
+  std::fill_n(B, cells, 0.0);
+  std::fill_n(M, 3 * cells, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CellWeights& w = gc.weights[i];
+    for (int k = 0; k < w.n; ++k) {
+      const double b = w.w[k] * gc.beta[i];
+      const std::size_t c = w.cell[k];
+      B[c] += b;
+      M[3 * c] += b * v[i].x();
+      M[3 * c + 1] += b * v[i].y();
+      M[3 * c + 2] += b * v[i].z();
+    }
+  }
+}
+
+void apply_gas_forces(State& st) {
+  GridFields& g = *st.grid;
+  const GasFieldIds id = find_gas_fields(g);
+  GasCoupling& gc = st.gas;
+  const std::size_t n = st.particles.size(), cells = g.spec().cell_count();
+  if (gc.weights.size() != n || gc.beta.size() != n)
+    throw std::logic_error("apply_gas_forces before couple_particles_to_gas");
+  const Vec3* v = st.particles.velocity();
+  const double* r = st.particles.radius();
+  const double* u = g.data(id.velocity);
+  const double* gradp = g.data(id.pressure_gradient);
+  double* drag = g.data(id.drag);
+  std::fill_n(drag, 3 * cells, 0.0);
+  gc.force.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CellWeights& w = gc.weights[i];
+    double ug[3], gp[3];
+    gather<3>(u, w, ug);
+    gather<3>(gradp, w, gp);
+    const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
+    const Vec3 fd = gc.beta[i] * (Vec3(ug[0], ug[1], ug[2]) - v[i]);
+    gc.force[i] = fd - vol * Vec3(gp[0], gp[1], gp[2]);
+    for (int k = 0; k < w.n; ++k)
+      for (int c = 0; c < 3; ++c) drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * fd[c];
+  }
+}
+
+}  // namespace granflow
