@@ -416,6 +416,23 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     throw InputError(comps.location.known() ? comps.location : root.location,
                      "the scene inserts particles but has no integrator: add one, e.g. "
                      "`integrator: {type: symplectic_euler}` under components");
+  // The gas: at most one solver and one drag closure, and no closure without a solver.
+  const ComponentSpec *gas = nullptr, *drag = nullptr;
+  for (const auto& c : r.components) {
+    const ComponentSpec*& slot = c.info->family == "gas" ? gas : drag;
+    if (c.info->family != "gas" && c.info->family != "drag") continue;
+    if (slot)
+      throw InputError(c.location, "components '" + slot->instance + "' and '" + c.instance + "' are both " +
+                                       (c.info->family == "gas" ? "gas solvers" : "drag closures") +
+                                       "; a scene has at most one (set enabled: false on the other)",
+                       c.instance);
+    slot = &c;
+  }
+  if (drag && !gas)
+    throw InputError(drag->location, "component '" + drag->instance + "' (" + drag->info->name +
+                                         "): a drag closure needs a gas solver: add a `gas` component (e.g. `gas: {type: "
+                                         "compressible_gas, ...}`) or remove it",
+                     drag->instance);
   r.plugins.assign(loader.loaded().begin(), loader.loaded().end());
   return r;
 }

@@ -146,9 +146,6 @@ void Simulation::setup_only() {
     settings_.run_info.start_time = iso8601_utc(std::chrono::system_clock::now());
   RunContext ctx = context();
   scheduler_.run_stage(Stage::setup, ctx, 0);
-  if (state_.gas.closure && !state_.gas.active)
-    throw RunError("drag closure '" + state_.gas.closure_instance +
-                   "' is in a scene without a gas solver: add a `gas` component (e.g. compressible_gas) or remove it");
   // Writers fix their columns at their first call, after this.
   state_.diagnostics.close_declarations();
   // (the contact laws learn the walls here; with settling, this is its first step)

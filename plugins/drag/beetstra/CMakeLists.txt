@@ -1,0 +1,1 @@
+granflow_add_plugin(beetstra beetstra.cpp)

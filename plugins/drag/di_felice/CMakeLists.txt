@@ -1,0 +1,1 @@
+granflow_add_plugin(di_felice di_felice.cpp)

@@ -1,0 +1,1 @@
+granflow_add_plugin(ergun_wen_yu ergun_wen_yu.cpp)

@@ -1,0 +1,1 @@
+granflow_add_plugin(compressible_gas compressible_gas.cpp)

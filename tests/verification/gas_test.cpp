@@ -1,0 +1,378 @@
+// The gas and its coupling against independent values: terminal velocities
+// from the closures' published formulas (root finding here, not our code),
+// the isothermal sound speed, the gas column in a shaken closed box, mass
+// conservation over hundreds of cycles, the exchange identity of the
+// coupling, 2D against 3D, and restarts.
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "granflow/gas.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using granflow::Vec3;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMu = 1.8e-5, kRhoGas = 1.2, kG = 9.81;
+
+// The closures' formulas, written again from their papers (SPEC §4; Beetstra
+// et al. 2007; Di Felice 1994): F with F_d = 3 pi mu d F (u - v).
+double ergun_wen_yu(double eps, double re) {
+  if (eps > 0.8) return std::pow(eps, -2.65) * (1 + 0.15 * std::pow(re, 0.687));
+  return 150.0 / 18.0 * (1 - eps) / eps + 1.75 * re / (18 * eps);
+}
+double beetstra(double eps, double re) {
+  const double phi = 1 - eps;
+  const double f0 = 10 * phi / (eps * eps) + eps * eps * (1 + 1.5 * std::sqrt(phi));
+  const double f1 = re > 0 ? 0.413 * re / (24 * eps * eps) * (1 / eps + 3 * phi * eps + 8.4 * std::pow(re, -0.343)) /
+                                 (1 + std::pow(10.0, 3 * phi) * std::pow(re, -(1 + 4 * phi) / 2))
+                           : 0.0;
+  return eps * (f0 + f1);
+}
+double stokes(double, double) { return 1.0; }
+
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+// Terminal speed v where the drag balances the net weight, by bisection.
+double terminal(const std::function<double(double)>& drag, double weight) {
+  double lo = 0, hi = 100;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (drag(mid) < weight ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+struct Fall {
+  std::string closure, species;
+  double density, density_gas, density_gravity, density_collision;
+  double start_speed, end_time, box_height;
+};
+
+// One particle falling through still air (one-way coupling: the gas does
+// not feel it, so it stays at rest). Returns its final speed.
+double fall_speed(const Fall& f) {
+  const std::string yaml =
+      "simulation: {time_step: 1e-5 s, end_time: " + std::to_string(f.end_time) + " s}\n"
+      "species:\n"
+      "  " + f.species + ": {density: " + std::to_string(f.density) + " kg/m^3, density_gas: " +
+      std::to_string(f.density_gas) + " kg/m^3, density_gravity: " + std::to_string(f.density_gravity) +
+      " kg/m^3, density_collision: " + std::to_string(f.density_collision) + " kg/m^3}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: box, hi: [4 mm, 0.65 mm, " + std::to_string(f.box_height) + " m]}\n"
+      "  gas: {type: compressible_gas, every: 12, lo: [0, 0, 0], hi: [4 mm, 0.65 mm, " +
+      std::to_string(f.box_height) + " m], cells: [1, 1, " + std::to_string(static_cast<int>(f.box_height / 0.01)) +
+      "], two_way: false}\n"
+      "  drag: {type: " + f.closure + "}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  particle:\n"
+      "    type: particle_list\n"
+      "    particles: [{species: " + f.species + ", radius: 55 um, position: [2 mm, 0.325 mm, " +
+      std::to_string(f.box_height - 0.005) + " m], velocity: [0, 0, " + std::to_string(-f.start_speed) + "]}]\n";
+  auto b = gftest::build(yaml);
+  b->sim->advance(b->sim->settings().steps);
+  return -b->sim->state().particles.velocity()[0].z();
+}
+
+double reference_speed(const Fall& f, const std::function<double(double, double)>& F) {
+  const double r = 55e-6, d = 2 * r, V = 4.0 / 3.0 * kPi * r * r * r;
+  // Steady state of a = F_gas / m_gas + (m_grav / m_coll) g: the gas force
+  // (drag up, buoyancy rho_g V g up) carries m_gas (rho_grav / rho_coll) g.
+  const double weight = f.density_gas * V * (f.density_gravity / f.density_collision) * kG - kRhoGas * V * kG;
+  return terminal(
+      [&](double v) {
+        // One particle in cells of 4 x 0.65 x 10 mm: between its two cells
+        // it sees 1 - eps from V/Vc to V/(2 Vc) (3e-5 to 1.3e-5): 0.75 V/Vc
+        // is within 0.1% of F either way even for Beetstra's sqrt(1 - eps).
+        const double eps = 1 - 0.75 * V / (4e-3 * 0.65e-3 * 1e-2);
+        const double re = d * kRhoGas * eps * v / kMu;
+        return 3 * kPi * kMu * d * F(eps, re) * v;
+      },
+      weight);
+}
+
+void expect_terminal(const Fall& f, const std::function<double(double, double)>& F, double tol = 0.01) {
+  const double got = fall_speed(f), want = reference_speed(f, F);
+  EXPECT_NEAR(got / want, 1.0, tol) << f.closure << " " << f.species << ": " << got << " m/s against " << want << " m/s";
+  std::printf("%s, %s (rho_gas %g, rho_grav %g, rho_coll %g): %.5f m/s, reference %.5f m/s, %+.2e\n", f.closure.c_str(),
+              f.species.c_str(), f.density_gas, f.density_gravity, f.density_collision, got, want, got / want - 1);
+}
+
+const Fall kGlass{"ergun_wen_yu", "glass", 2525, 2525, 2525, 2525, 0.5, 0.3, 0.2};
+const Fall kBronze{"ergun_wen_yu", "bronze", 8900, 8900, 8900, 8900, 1.6, 0.7, 1.3};
+
+}  // namespace
+
+TEST(GasDrag, GlassAndBronzeSettleAtTheErgunWenYuTerminalVelocity) {
+  expect_terminal(kGlass, ergun_wen_yu);
+  expect_terminal(kBronze, ergun_wen_yu);
+  // SPEC §8: about 0.64 m/s for glass, 1.75 m/s for bronze.
+  EXPECT_NEAR(reference_speed(kGlass, ergun_wen_yu), 0.64, 0.02);
+  EXPECT_NEAR(reference_speed(kBronze, ergun_wen_yu), 1.75, 0.05);
+}
+
+TEST(GasDrag, EveryClosureGivesItsOwnTerminalVelocity) {
+  Fall f = kGlass;
+  f.closure = "stokes";
+  f.start_speed = 0.85;
+  f.end_time = 0.5;
+  f.box_height = 0.5;
+  expect_terminal(f, stokes);
+  f = kGlass;
+  f.closure = "beetstra";
+  expect_terminal(f, beetstra);
+  f = kBronze;
+  f.closure = "beetstra";
+  expect_terminal(f, beetstra);
+  f = kGlass;
+  f.closure = "di_felice";
+  expect_terminal(f, [](double eps, double re) {
+    // F_d = 1/2 C_d rho (pi d^2/4) eps^2 |u-v| (u-v) eps^-chi, as F: C_d Re eps^(1-chi) / 24
+    const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+    const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+    return cd * re * std::pow(eps, 1 - chi) / 24;
+  });
+}
+
+// SPEC §6 mass splitting: the gas force accelerates the gas mass, gravity
+// the gravitational mass (on the collisional one): each variant moves the
+// terminal velocity its own way, which a wrong mass would not.
+TEST(GasDrag, ThreeMassesEachEnterTheTerminalVelocity) {
+  Fall f = kGlass;
+  f.density_gas = 5050;  // twice the mass for the gas force: twice the drag at rest
+  f.start_speed = 1.0;
+  f.end_time = 0.6;
+  f.box_height = 0.8;
+  expect_terminal(f, ergun_wen_yu);
+  f = kGlass;
+  f.density_gravity = 5050;
+  f.start_speed = 1.0;
+  f.end_time = 0.6;
+  f.box_height = 0.8;
+  expect_terminal(f, ergun_wen_yu);
+  f = kGlass;
+  f.density_collision = 5050;  // half the acceleration of gravity, and the gas force on 2525
+  f.start_speed = 0.35;
+  expect_terminal(f, ergun_wen_yu);
+}
+
+namespace {
+
+std::string closed_box_gas(double frequency, double gamma, const std::string& cells, double end_time, int dims = 2) {
+  // A box 8.25 x 0.65 x 10 mm shaken at (f, Gamma), gas only; the grid covers
+  // the travel (A = Gamma g / (2 pi f)^2: 0.90 mm at 55 Hz / 11).
+  return "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + std::to_string(end_time) + " s}\n"
+         "species: {glass: {density: 2525 kg/m^3}}\n"
+         "components:\n"
+         "  box: {type: vibrating_box, hi: [8.25 mm, 0.65 mm, 10 mm], frequency: " + std::to_string(frequency) +
+         " Hz, gamma: " + std::to_string(gamma) + "}\n"
+         "  gas: {type: compressible_gas, every: 12, dimensions: " + std::to_string(dims) +
+         ", lo: [0, 0, -1.32 mm], hi: [8.25 mm, 0.65 mm, 11.22 mm], cells: " + cells + "}\n";
+}
+
+double diag(const gftest::Built& b, const std::string& name) {
+  const auto* s = b.sim->state().diagnostics.find(name);
+  EXPECT_NE(s, nullptr) << name;
+  return s ? s->value : NAN;
+}
+
+}  // namespace
+
+// SPEC §5: the box moves through the fixed grid, cells leave and come back;
+// the gas mass stays what it was, to round-off.
+TEST(GasSolver, MassInAClosedShakenBoxIsConservedOverHundredsOfCycles) {
+  for (const auto& [f, gamma, cycles] : {std::tuple{55.0, 11.0, 200}, std::tuple{130.0, 10.0, 200}}) {
+    auto b = gftest::build(closed_box_gas(f, gamma, "[3, 1, 38]", cycles / f));
+    b->sim->advance(12);
+    const double m0 = diag(*b, "gas.gas_mass");
+    b->sim->advance(b->sim->settings().steps - 12);
+    const double m1 = diag(*b, "gas.gas_mass");
+    EXPECT_NEAR(m1 / m0 - 1, 0.0, 1e-12) << f << " Hz: " << m0 << " -> " << m1;
+    std::printf("%g Hz, Gamma %g, %d cycles: gas mass %.15g -> %.15g kg (%+.1e)\n", f, gamma, cycles, m0, m1, m1 / m0 - 1);
+  }
+}
+
+// The gas in a closed box moves with it: the pressure difference between
+// floor and lid is rho a (H - dz) (cell centres), a the box's acceleration.
+TEST(GasSolver, GasColumnInAShakenClosedBoxFollowsItsAcceleration) {
+  auto b = gftest::build(closed_box_gas(55, 11, "[3, 1, 38]", 0.1));
+  const double w = 2 * kPi * 55, A = 11 * 9.81 / (w * w), dz = 12.54e-3 / 38;
+  double worst = 0;
+  b->sim->advance(12 * 200);  // past the start-up
+  for (int k = 0; k < 400; ++k) {
+    b->sim->advance(12);
+    const double t = b->sim->time();
+    const double a = -A * w * w * std::sin(w * t);
+    const double want = kRhoGas * a * (10e-3 - dz);
+    const double got = diag(*b, "gas.floor_pressure") - diag(*b, "gas.lid_pressure");
+    worst = std::max(worst, std::fabs(got - want));
+  }
+  // rho A w^2 H is 1.3 Pa; the cut cells' centres move by up to a cell.
+  EXPECT_LT(worst, 0.1) << "floor - lid pressure off by up to " << worst << " Pa";
+  std::printf("floor - lid pressure within %.3f Pa of rho a (H - dz) (amplitude %.3f Pa)\n", worst,
+              kRhoGas * A * w * w * (10e-3 - dz));
+}
+
+// A pressure pulse in a long tube travels at the isothermal sound speed
+// c = sqrt(p0 / rho0) = 288.7 m/s (SPEC §8).
+TEST(GasSolver, PressurePulseTravelsAtTheIsothermalSoundSpeed) {
+  const int n = 800;
+  const double L = 0.2, dx = L / n, c = std::sqrt(1e5 / kRhoGas);
+  const double dt_gas = 0.25 * dx / c;  // a fine step: acoustic CFL 0.25
+  const std::string yaml =
+      "simulation: {time_step: " + sci(dt_gas) + " s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  box: {type: box, hi: [0.2 m, 1 mm, 1 mm]}\n"
+      "  gas: {type: compressible_gas, every: 1, lo: [0, 0, 0], hi: [0.2 m, 1 mm, 1 mm], cells: [" + std::to_string(n) +
+      ", 1, 1], convection: false}\n";
+  auto b = gftest::build(yaml);
+  b->sim->advance(1);  // (the first gas step sets up the gas mass; then the pulse is put in)
+  auto& g = *b->sim->state().grid;
+  const auto id = granflow::find_gas_fields(g);
+  const int mass = g.find("gas_mass");
+  const double x0 = 0.05, width = 2e-3, amp = 10;
+  for (int i = 0; i < n; ++i) {
+    const double x = (i + 0.5) * dx;
+    g.data(id.pressure)[i] = 1e5 + amp * std::exp(-(x - x0) * (x - x0) / (2 * width * width));
+    g.data(id.density)[i] = g.data(id.pressure)[i] / (c * c);
+    g.data(mass)[i] = g.data(id.density)[i] * g.spec().cell_volume();
+  }
+  const int steps = static_cast<int>(std::lround(0.08 / c / dt_gas));  // 8 cm of travel
+  b->sim->advance(steps);
+  // The right-going pulse: the peak in x > x0 + 4 cm, refined by a parabola.
+  const double* p = g.data(id.pressure);
+  int best = 0;
+  for (int i = 0; i < n; ++i)
+    if ((i + 0.5) * dx > x0 + 0.04 && p[i] > p[best]) best = i;
+  if ((best + 0.5) * dx <= x0 + 0.04) best = n / 2;
+  const double ym = p[best - 1], y0 = p[best], yp = p[best + 1];
+  const double xpeak = (best + 0.5 + 0.5 * (ym - yp) / (ym - 2 * y0 + yp)) * dx;
+  const double speed = (xpeak - x0) / (steps * dt_gas);
+  EXPECT_NEAR(speed / c, 1.0, 0.02) << speed << " m/s against " << c;
+  EXPECT_GT(y0 - 1e5, 0.2 * amp) << "the pulse should still stand out (half of it goes each way)";
+  std::printf("pulse speed %.2f m/s, isothermal sound speed %.2f m/s (%+.2e); peak %.2f Pa over p0\n", speed, c,
+              speed / c - 1, y0 - 1e5);
+}
+
+// A problem uniform in y gives the same answer on the 2D grid and on a 3D
+// grid with two cells in y.
+TEST(GasSolver, TwoDAndThreeDAgreeOnAProblemUniformInY) {
+  auto b2 = gftest::build(closed_box_gas(55, 11, "[3, 1, 38]", 0.02, 2));
+  auto b3 = gftest::build(closed_box_gas(55, 11, "[3, 2, 38]", 0.02, 3));
+  b2->sim->advance(b2->sim->settings().steps);
+  b3->sim->advance(b3->sim->settings().steps);
+  const auto& g2 = *b2->sim->state().grid;
+  const auto& g3 = *b3->sim->state().grid;
+  const auto i2 = granflow::find_gas_fields(g2), i3 = granflow::find_gas_fields(g3);
+  double worst = 0;
+  for (int k = 0; k < 38; ++k)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double p2 = g2.data(i2.pressure)[g2.spec().index(i, 0, k)];
+        const double p3 = g3.data(i3.pressure)[g3.spec().index(i, j, k)];
+        worst = std::max(worst, std::fabs(p2 - p3));
+        EXPECT_NEAR(g2.data(i2.velocity)[3 * g2.spec().index(i, 0, k) + 2], g3.data(i3.velocity)[3 * g3.spec().index(i, j, k) + 2], 1e-9);
+      }
+  EXPECT_LT(worst, 1e-6) << "Pa";
+  EXPECT_NEAR(diag(*b2, "gas.floor_pressure"), diag(*b3, "gas.floor_pressure"), 1e-6);
+}
+
+// The coupling's exchange identity (granflow/gas.hpp): the drag on the
+// particles equals sum_c (B_c u_c - M_c), for any gas velocity field, and the
+// voidage adds up to the particles' volume.
+TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
+  const std::string yaml =
+      "simulation: {time_step: 2e-6 s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}, bronze: {density: 8900 kg/m^3}}\n"
+      "components:\n"
+      "  box: {type: vibrating_box, hi: [2 mm, 0.65 mm, 4 mm], frequency: 55 Hz, gamma: 11, phase: 0.7}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [2 mm, 0.65 mm, 5 mm], cells: [6, 1, 18]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  bed: {type: random_mixed, region_min: [0, 0, 0.6 mm], region_max: [2 mm, 0.65 mm, 3 mm], groups: "
+      "[{species: glass, count: 300, radius: 55 um}, {species: bronze, count: 100, radius: 55 um}]}\n"
+      "  integrator: {type: symplectic_euler}\n";
+  auto b = gftest::build(yaml);
+  b->sim->setup_only();
+  auto& st = b->sim->state();
+  auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  const auto& spec = g.spec();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  for (std::size_t c = 0; c < 3 * spec.cell_count(); ++c) g.data(id.velocity)[c] = U(rng);
+  for (std::size_t c = 0; c < 3 * spec.cell_count(); ++c) g.data(id.pressure_gradient)[c] = 0;
+  auto* v = st.particles.velocity();
+  for (std::size_t i = 0; i < st.particles.size(); ++i) v[i] = Vec3(U(rng), U(rng), U(rng));
+  granflow::couple_particles_to_gas(st);
+  granflow::apply_gas_forces(st);
+  Vec3 on_particles = Vec3::Zero(), on_gas = Vec3::Zero();
+  for (const auto& f : st.gas.force) on_particles += f;
+  double solid = 0, solid_grid = 0;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) solid += 4.0 / 3.0 * kPi * std::pow(st.particles.radius()[i], 3);
+  for (std::size_t c = 0; c < spec.cell_count(); ++c) {
+    for (int d = 0; d < 3; ++d)
+      on_gas[d] += g.data(id.drag_coefficient)[c] * g.data(id.velocity)[3 * c + d] - g.data(id.momentum_source)[3 * c + d];
+    if (st.gas.merge[c] == c) {
+      double open = 0;
+      for (std::size_t q = 0; q < spec.cell_count(); ++q)
+        if (st.gas.merge[q] == c) open += g.data(id.open_fraction)[q] * spec.cell_volume();
+      solid_grid += (1 - g.data(id.voidage)[c]) * open;
+    }
+  }
+  EXPECT_GT(on_particles.norm(), 0);
+  EXPECT_LT((on_particles - on_gas).norm(), 1e-12 * on_particles.norm()) << on_particles.transpose() << " vs " << on_gas.transpose();
+  EXPECT_NEAR(solid_grid / solid, 1.0, 1e-12);
+  // The weights reproduce a linear field inside the grid.
+  const Vec3 x(0.7e-3, 0.2e-3, 1.3e-3);
+  granflow::CellWeights w;
+  granflow::cell_weights(spec, x, nullptr, w);
+  double sum = 0, zi = 0;
+  for (int k = 0; k < w.n; ++k) sum += w.w[k], zi += w.w[k] * spec.centre(static_cast<int>(w.cell[k] % 6), 0, static_cast<int>(w.cell[k] / 6)).z();
+  EXPECT_NEAR(sum, 1.0, 1e-15);
+  EXPECT_NEAR(zi, x.z(), 1e-15);
+}
+
+// A gas run restarted from a checkpoint ends bit for bit like one straight through.
+TEST(GasSolver, RestartFromACheckpointIsBitIdentical) {
+  const std::string yaml =
+      "simulation: {time_step: 2.0833333333333333e-6 s, end_time: 0.004 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: vibrating_box, hi: [2 mm, 0.65 mm, 4 mm], frequency: 55 Hz, gamma: 11}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [2 mm, 0.65 mm, 5 mm], cells: [6, 1, 18]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  bed: {type: random_mixed, region_min: [0, 0, 0], region_max: [2 mm, 0.65 mm, 3 mm], groups: "
+      "[{species: glass, count: 200, radius: 55 um}]}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.9}\n"
+      "  integrator: {type: velocity_verlet}\n";
+  gftest::TempDir dir;
+  auto a = gftest::build(yaml);
+  a->sim->advance(1000);
+  const auto file = dir.path() / "c.h5";
+  a->sim->write_checkpoint(file);
+  a->sim->advance(920);
+  auto r = gftest::build(yaml);
+  r->sim->restore(file);
+  r->sim->advance(920);
+  const auto& sa = a->sim->state();
+  const auto& sr = r->sim->state();
+  ASSERT_EQ(sa.particles.size(), sr.particles.size());
+  for (std::size_t i = 0; i < sa.particles.size(); ++i) {
+    ASSERT_EQ(sa.particles.position()[i], sr.particles.position()[i]) << i;
+    ASSERT_EQ(sa.gas.force[i], sr.gas.force[i]) << i;
+  }
+  for (const auto& name : sa.grid->names()) {
+    const int fa = sa.grid->find(name), fr = sr.grid->find(name);
+    const std::size_t n = sa.grid->spec().cell_count() * static_cast<std::size_t>(sa.grid->components(fa));
+    for (std::size_t c = 0; c < n; ++c) ASSERT_EQ(sa.grid->data(fa)[c], sr.grid->data(fr)[c]) << name << " " << c;
+  }
+  EXPECT_GT(std::fabs(sa.gas.force[0].z()), 0);
+}
