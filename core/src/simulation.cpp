@@ -146,6 +146,12 @@ void Simulation::setup_only() {
     settings_.run_info.start_time = iso8601_utc(std::chrono::system_clock::now());
   RunContext ctx = context();
   scheduler_.run_stage(Stage::setup, ctx, 0);
+  if (!state_.gas.active && !state_.gas.boundaries.empty()) {
+    const GasBoundary& b = state_.gas.boundaries.front();
+    throw InputError(b.location, "component '" + b.instance + "': a gas boundary on wall " + b.wall +
+                                     " needs a gas solver: add a `gas` component (e.g. compressible_gas) or remove it",
+                     b.instance);
+  }
   // Writers fix their columns at their first call, after this.
   state_.diagnostics.close_declarations();
   // (the contact laws learn the walls here; with settling, this is its first step)

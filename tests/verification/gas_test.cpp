@@ -376,3 +376,63 @@ TEST(GasSolver, RestartFromACheckpointIsBitIdentical) {
   }
   EXPECT_GT(std::fabs(sa.gas.force[0].z()), 0);
 }
+
+namespace {
+
+// A frozen simple-cubic packing of touching glass spheres (d = 110 um, 3 per
+// 0.33 mm cell in each direction: eps = 1 - pi/6 in every cell) filling the
+// lowest 3.3 mm of a 2.64 x 0.66 x 6.6 mm box, gas between two prescribed
+// pressures (no gravity).
+std::string packed_bed(double dp, const std::string& floor_extra = "") {
+  std::string yaml =
+      "simulation: {time_step: 2.5e-6 s, end_time: 0.02 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  box: {type: box, hi: [2.64 mm, 0.66 mm, 6.6 mm]}\n"
+      "  gas: {type: compressible_gas, every: 10, lo: [0, 0, 0], hi: [2.64 mm, 0.66 mm, 6.6 mm], cells: [8, 1, 20]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  bottom: {type: prescribed_pressure, wall: z_lo, pressure: " + sci(1e5 + dp) + " Pa}\n"
+      "  top: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n" + floor_extra +
+      "  freeze: {type: frozen_particles}\n"
+      "  integrator: {type: velocity_verlet}\n"
+      "  bed:\n"
+      "    type: particle_list\n"
+      "    particles:\n";
+  for (int k = 0; k < 30; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 24; ++i)
+        yaml += "      - {species: glass, radius: 55 um, position: [" + sci((i + 0.5) * 0.11e-3) + ", " +
+                sci((j + 0.5) * 0.11e-3) + ", " + sci((k + 0.5) * 0.11e-3) + "]}\n";
+  return yaml;
+}
+
+}  // namespace
+
+// SPEC §8: in a fixed packed bed at steady state eps grad p = -S, so the
+// pressure drop per length is the classical Ergun expression in the
+// superficial velocity U = eps u (the drag per bed volume is eps times it).
+TEST(GasBoundaries, PackedBedBetweenTwoPressuresGivesTheErgunPressureDrop) {
+  auto b = gftest::build(packed_bed(200));
+  b->sim->advance(10);
+  const double m0 = diag(*b, "gas.gas_mass"), in0 = diag(*b, "gas.mass_through_plates");
+  b->sim->advance(b->sim->settings().steps - 10);
+  const auto& st = b->sim->state();
+  const auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  const auto& spec = g.spec();
+  // Inside the bed, away from its ends (cells 2..7 of 0..9), column 3.
+  const double eps = g.data(id.voidage)[spec.index(3, 0, 5)];
+  EXPECT_NEAR(eps, 1 - kPi / 6, 1e-9);
+  const double uz = g.data(id.velocity)[3 * spec.index(3, 0, 5) + 2];
+  const double U = eps * uz, d = 110e-6, rho = g.data(id.density)[spec.index(3, 0, 5)];
+  const double dpdz = (g.data(id.pressure)[spec.index(3, 0, 7)] - g.data(id.pressure)[spec.index(3, 0, 2)]) / (5 * 0.33e-3);
+  const double ergun = 150 * kMu * (1 - eps) * (1 - eps) * U / (eps * eps * eps * d * d) +
+                       1.75 * rho * (1 - eps) * U * U / (eps * eps * eps * d);
+  EXPECT_GT(U, 0.01);
+  EXPECT_NEAR(-dpdz / ergun, 1.0, 0.03) << "U = " << U << " m/s";
+  // Mass: the gas in the box changed by what came through the plates.
+  const double m1 = diag(*b, "gas.gas_mass"), in1 = diag(*b, "gas.mass_through_plates");
+  EXPECT_NEAR(((m1 - m0) - (in1 - in0)) / m0, 0.0, 1e-13);
+  std::printf("packed bed, eps %.4f: U = %.5f m/s, -dp/dz = %.1f Pa/m, Ergun %.1f Pa/m (%+.2e)\n", eps, U, -dpdz, ergun,
+              -dpdz / ergun - 1);
+}

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/errors.hpp"
 #include "granflow/particles.hpp"
 
 namespace granflow {
@@ -106,6 +107,18 @@ class DragClosure {
   virtual void coefficients(const DragInput* in, double* F, std::size_t n) const = 0;
 };
 
+// A gas boundary condition on one of the box's plates (z_lo, z_hi), which a
+// boundary component (prescribed_pressure, prescribed_inflow) registers at
+// setup; the particles still see a solid wall there.
+struct GasBoundary {
+  enum class Kind { pressure, inflow };
+  std::string wall;       // "z_lo" or "z_hi"
+  Kind kind = Kind::pressure;
+  double value = 0;       // the pressure [Pa], or the superficial velocity into the box [m/s]
+  std::string instance;   // the component, for errors
+  SourceLocation location;  // its block in the scene
+};
+
 // The coupling state, in State::gas. A gas solver sets `active`, the
 // viscosity and the grid (with add_gas_fields) at setup; a drag closure
 // registers itself at setup. Nothing here is used by a scene without gas.
@@ -120,6 +133,7 @@ struct GasCoupling {
   double min_open_fraction = 0.5;
   const DragClosure* closure = nullptr;
   std::string closure_instance;  // for errors: two closures in one scene
+  std::vector<GasBoundary> boundaries;  // porous plates; none: a closed box
   // Per particle: the gas force (drag + pressure gradient) of the last gas
   // step, held between gas steps; empty without gas. Follows reorders.
   std::vector<Vec3> force;

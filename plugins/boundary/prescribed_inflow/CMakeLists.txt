@@ -1,0 +1,1 @@
+granflow_add_plugin(prescribed_inflow prescribed_inflow.cpp)

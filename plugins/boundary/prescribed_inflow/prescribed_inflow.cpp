@@ -1,0 +1,54 @@
+// A gas inflow through a porous box plate (a fluidised bed's distributor):
+// gas enters through the floor (z_lo) or lid (z_hi) at a prescribed
+// superficial velocity U relative to the plate,
+//     mass flow into the box = rho_cell U A,
+// with rho_cell the density of the open cell at the plate at the start of the
+// gas step (isothermal gas entering at the pressure it meets), while the
+// particles still see a solid wall. Pair it with a prescribed_pressure on the
+// other plate, where the gas leaves.
+#include <granflow/gas.hpp>
+#include <granflow/plugin.hpp>
+
+using namespace granflow;
+
+namespace {
+
+class PrescribedInflow final : public Component {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s("Gas inflow at a prescribed superficial velocity through a porous box plate (particles still see a wall).");
+    s.enumeration("wall", {"z_lo", "z_hi"}).make_required().describe("the plate: z_lo (floor) or z_hi (lid)");
+    s.number("superficial_velocity", "m/s").make_required().at_least(0).describe(
+        "volume flow per plate area into the box, U");
+    return s;
+  }
+  static StageMask stages() { return bit(Stage::setup); }
+  PrescribedInflow(const Parameters& p, const BuildContext& b) : params_(p), instance_(b.instance) {}
+
+  void run(Stage, RunContext& ctx) override {
+    State& st = ctx.state;
+    const std::string& wall = params_.string("wall");
+    bool found = false;
+    for (const auto& w : st.walls) found = found || w.name == wall;
+    if (!found)
+      throw params_.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box " +
+                                      "or vibrating_box component before it");
+    for (const auto& b : st.gas.boundaries)
+      if (b.wall == wall)
+        throw params_.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
+    st.gas.boundaries.push_back({wall, GasBoundary::Kind::inflow, params_.number("superficial_velocity"), instance_,
+                                 params_.block_location()});
+  }
+
+ private:
+  Parameters params_;
+  std::string instance_;
+};
+
+void register_components(Registrar& r) {
+  r.add<PrescribedInflow>("prescribed_inflow", "boundary", "Gas inflow at a superficial velocity through a porous plate");
+}
+
+}  // namespace
+
+GRANFLOW_PLUGIN("prescribed_inflow", "1.0.0", "Gas inflow through a porous plate", register_components)

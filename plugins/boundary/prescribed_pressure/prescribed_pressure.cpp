@@ -1,0 +1,51 @@
+// A porous plate for the gas (SPEC §5): the gas flows through the box's
+// floor (z_lo) or lid (z_hi) towards a fixed pressure p_b beyond it,
+//     flux through the plate = rho* eps (u - w_plate) A,  u from the face's
+//     momentum balance with the pressure drop (p_cell - p_b) over the distance
+//     from the plate to the cell centre (docs/gas.md, "Porous plates"),
+// while the particles still see a solid wall. Both plates porous: no
+// pressure can build up under the bed (the paper's no-segregation case).
+#include <granflow/gas.hpp>
+#include <granflow/plugin.hpp>
+
+using namespace granflow;
+
+namespace {
+
+class PrescribedPressure final : public Component {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s("A porous box plate for the gas at a prescribed pressure beyond it (particles still see a wall).");
+    s.enumeration("wall", {"z_lo", "z_hi"}).make_required().describe("the plate: z_lo (floor) or z_hi (lid)");
+    s.number("pressure", "Pa").default_number(1e5).above(0).describe("the gas pressure beyond the plate");
+    return s;
+  }
+  static StageMask stages() { return bit(Stage::setup); }
+  PrescribedPressure(const Parameters& p, const BuildContext& b) : params_(p), instance_(b.instance) {}
+
+  void run(Stage, RunContext& ctx) override { register_boundary(ctx.state, GasBoundary::Kind::pressure, "pressure"); }
+
+ private:
+  void register_boundary(State& st, GasBoundary::Kind kind, const char* value) {
+    const std::string& wall = params_.string("wall");
+    bool found = false;
+    for (const auto& w : st.walls) found = found || w.name == wall;
+    if (!found)
+      throw params_.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box " +
+                                      "or vibrating_box component before it");
+    for (const auto& b : st.gas.boundaries)
+      if (b.wall == wall)
+        throw params_.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
+    st.gas.boundaries.push_back({wall, kind, params_.number(value), instance_, params_.block_location()});
+  }
+  Parameters params_;
+  std::string instance_;
+};
+
+void register_components(Registrar& r) {
+  r.add<PrescribedPressure>("prescribed_pressure", "boundary", "Porous floor or lid: the gas sees a prescribed pressure");
+}
+
+}  // namespace
+
+GRANFLOW_PLUGIN("prescribed_pressure", "1.0.0", "Porous plate at a prescribed gas pressure", register_components)

@@ -1,0 +1,1 @@
+granflow_add_plugin(frozen_particles frozen_particles.cpp)
