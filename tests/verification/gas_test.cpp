@@ -436,3 +436,141 @@ TEST(GasBoundaries, PackedBedBetweenTwoPressuresGivesTheErgunPressureDrop) {
   std::printf("packed bed, eps %.4f: U = %.5f m/s, -dp/dz = %.1f Pa/m, Ergun %.1f Pa/m (%+.2e)\n", eps, U, -dpdz, ergun,
               -dpdz / ergun - 1);
 }
+
+namespace {
+
+// 1000 free glass spheres settled in a 0.66 x 0.66 mm column (two 0.33 mm
+// gas cells across, 20 up), gas in through the floor at U and out through
+// the lid at 1 bar. Returns the time-averaged pressure drop over the bed
+// (plate to freeboard, the gas's own hydrostatic head taken off), the bed's
+// weight less buoyancy per area, and the mean voidage inside the bed.
+struct Fluidised {
+  double dp, weight;
+  std::vector<double> eps;  // per layer of cells, mean over columns and samples
+};
+Fluidised fluidise(double U, double end_time) {
+  const std::string yaml =
+      "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + sci(end_time) + " s, seed: 3,\n"
+      "             settle: {max_time: 1 s, speed: 1 cm/s}}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: box, hi: [0.66 mm, 0.66 mm, 6.6 mm]}\n"
+      "  bed: {type: random_mixed, attempts: 20000, region_min: [0, 0, 0], region_max: [0.66 mm, 0.66 mm, 6.6 mm],\n"
+      "        groups: [{species: glass, count: 1000, radius: 55 um}]}\n"
+      // Frictionless: with friction a column six particles wide hangs on its walls (Janssen) and
+      // carries part of its weight there.
+      "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.9, friction: 0}\n"
+      "  gas: {type: compressible_gas, every: 12, lo: [0, 0, 0], hi: [0.66 mm, 0.66 mm, 6.6 mm], cells: [2, 1, 20]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  inflow: {type: prescribed_inflow, wall: z_lo, superficial_velocity: " + sci(U) + " m/s}\n"
+      "  outflow: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n"
+      "  integrator: {type: symplectic_euler}\n";
+  auto b = gftest::build(yaml);
+  const std::int64_t steps = b->sim->settings().steps;
+  b->sim->advance(steps / 2);  // start-up; then every gas step of the second half
+  const auto& st = b->sim->state();
+  const auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  const auto& spec = g.spec();
+  const double dz = spec.spacing.z();
+  double dp = 0;
+  std::vector<double> eps(20, 0.0);
+  int samples = 0;
+  for (std::int64_t n = steps / 2; n + 12 <= steps; n += 12) {
+    b->sim->advance(12);
+    for (int i = 0; i < 2; ++i) {
+      const double p0 = g.data(id.pressure)[spec.index(i, 0, 0)], p1 = g.data(id.pressure)[spec.index(i, 0, 1)];
+      const double plate = p0 + 0.5 * (p0 - p1);
+      const double top = g.data(id.pressure)[spec.index(i, 0, 18)];
+      dp += 0.5 * (plate - top - kRhoGas * kG * 18.5 * dz);
+      for (int k = 0; k < 20; ++k) eps[static_cast<std::size_t>(k)] += 0.5 * g.data(id.voidage)[spec.index(i, 0, k)];
+    }
+    ++samples;
+  }
+  double weight = 0;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) {
+    const double r = st.particles.radius()[i];
+    weight += (st.particles.mass_gravity()[i] - kRhoGas * 4.0 / 3.0 * kPi * r * r * r) * kG;
+  }
+  for (auto& e : eps) e /= samples;
+  return {dp / samples, weight / (0.66e-3 * 0.66e-3), eps};
+}
+
+}  // namespace
+
+// A bed fluidised by an inflow: the pressure drop grows with U as the fixed
+// bed's (Ergun) until it carries the bed's weight, at the closure's minimum
+// fluidisation velocity; above it the pressure drop is the weight per area.
+TEST(GasBoundaries, BedFluidisedByAnInflowStartsAtTheMinimumFluidisationVelocity) {
+  const Fluidised a = fluidise(0.004, 0.02), c = fluidise(0.008, 0.02), f = fluidise(0.03, 0.2);
+  // The closure's U_mf for this bed: the pressure drop of the fixed bed,
+  // layer by layer with the voidage the gas sees (cells 0.33 mm high, from
+  // the plate to the freeboard cell), -dp/dz = (1 - eps) 18 mu F(eps, Re) U / (d^2 eps^2)
+  // (S / eps with S = n F_d, u = U / eps, Re = d rho_g U / mu), equals the weight per area.
+  const double d = 110e-6;
+  auto ergun_dp = [&](double U) {
+    double sum = 0;
+    for (int k = 0; k < 18; ++k) {
+      const double e = 0.5 * (a.eps[static_cast<std::size_t>(k)] + c.eps[static_cast<std::size_t>(k)]);
+      sum += 0.33e-3 * (1 - e) * 18 * kMu * ergun_wen_yu(e, d * kRhoGas * U / kMu) * U / (d * d * e * e);
+    }
+    return sum;
+  };
+  const double eps = 0.5 * (a.eps[2] + c.eps[2]);
+  const double umf = terminal(ergun_dp, a.weight);
+  // The onset measured: the fixed bed's line through the two points below U_mf, where it reaches the weight.
+  const double slope = (c.dp - a.dp) / (0.008 - 0.004);
+  const double onset = 0.008 + (c.weight - c.dp) / slope;
+  std::printf("fixed bed: eps %.4f; dp %.2f Pa at 4 mm/s, %.2f Pa at 8 mm/s; weight %.2f Pa; onset %.5f m/s, "
+              "closure's U_mf %.5f m/s (%+.2e); at 30 mm/s dp %.2f Pa (%+.2e of the weight)\n",
+              eps, a.dp, c.dp, a.weight, onset, umf, onset / umf - 1, f.dp, f.dp / f.weight - 1);
+  EXPECT_LT(a.dp, 0.9 * a.weight);
+  EXPECT_LT(c.dp, 0.9 * c.weight);
+  EXPECT_NEAR(onset / umf, 1.0, 0.10);
+  EXPECT_NEAR(f.dp / f.weight, 1.0, 0.03);
+}
+
+// A uniform dilute suspension moving through still gas: the slip w = v - u
+// decays as exp(-lambda t) with lambda = K (1 / (eps rho_g) + 1 / ((1 - eps) rho_p)),
+// K = n 3 pi mu d (Stokes closure: beta does not depend on the slip), both
+// plates porous at the same pressure so the gas can follow.
+TEST(GasCoupling, UniformSuspensionRelaxesToTheGasVelocityAtTheAnalyticRate) {
+  std::string yaml =
+      "simulation: {time_step: 2.0833333333333333e-6 s, end_time: 0.009 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  box: {type: box, hi: [1.32 mm, 0.66 mm, 3.3 mm]}\n"
+      "  gas: {type: compressible_gas, every: 12, lo: [0, 0, 0], hi: [1.32 mm, 0.66 mm, 3.3 mm], cells: [4, 1, 10],\n"
+      "        convection: false}\n"
+      "  drag: {type: stokes}\n"
+      "  bottom: {type: prescribed_pressure, wall: z_lo, pressure: 1e5 Pa}\n"
+      "  top: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  cloud:\n"
+      "    type: particle_list\n"
+      "    particles:\n";
+  for (int k = 0; k < 10; ++k)
+    for (int i = 0; i < 4; ++i)
+      yaml += "      - {species: glass, radius: 55 um, position: [" + sci((i + 0.5) * 0.33e-3) + ", 0.33 mm, " +
+              sci((k + 0.5) * 0.33e-3) + "], velocity: [0, 0, 0.1]}\n";
+  auto b = gftest::build(yaml);
+  const double r = 55e-6, Vp = 4.0 / 3.0 * kPi * r * r * r, Vc = 0.33e-3 * 0.66e-3 * 0.33e-3;
+  const double eps = 1 - Vp / Vc, n = 1 / Vc;
+  const double K = n * 3 * kPi * kMu * 2 * r;
+  const double lambda = K * (1 / (eps * kRhoGas) + 1 / ((1 - eps) * 2525));
+  const auto& st = b->sim->state();
+  b->sim->advance(b->sim->settings().steps);
+  const auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  double u = 0, v = 0;
+  for (std::size_t c = 0; c < 40; ++c) u += g.data(id.velocity)[3 * c + 2] / 40;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) v += st.particles.velocity()[i].z() / 40;
+  const double t = b->sim->time(), want = 0.1 * std::exp(-lambda * t);
+  // The momentum of the two together is what the particles started with.
+  const double p0 = 40 * Vp * 2525 * 0.1, p1 = 40 * Vp * 2525 * v + eps * kRhoGas * 40 * Vc * u;
+  std::printf("slip %.6f m/s after %.4f s (lambda %.1f 1/s): analytic %.6f (%+.2e); momentum %+.2e\n", v - u, t, lambda,
+              want, (v - u) / want - 1, p1 / p0 - 1);
+  EXPECT_NEAR((v - u) / want, 1.0, 0.02);
+  EXPECT_NEAR(p1 / p0, 1.0, 0.01);
+}

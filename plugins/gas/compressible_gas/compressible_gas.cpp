@@ -126,6 +126,8 @@ class CompressibleGas final : public Component {
     w.put("face_velocity", u_);
     w.put("mass_initialised", mass_initialised_);
     w.put("gas_steps", steps_);
+    w.put("plate_velocity", outward_);
+    w.put("mass_through_plates", mass_through_plates_);
   }
   void load(const CheckpointReader& r) override {
     u_ = r.numbers("face_velocity");
@@ -133,6 +135,8 @@ class CompressibleGas final : public Component {
       throw r.error("the gas solver's arrays do not fit this grid");
     mass_initialised_ = r.flag("mass_initialised");
     steps_ = r.integer("gas_steps");
+    outward_ = r.numbers("plate_velocity");
+    mass_through_plates_ = r.number("mass_through_plates");
   }
 
  private:
@@ -248,6 +252,7 @@ class CompressibleGas final : public Component {
     for (int d = 0; d < 3; ++d)
       d_mom_[d] = dg.declare(instance_, std::string("momentum_") + "xyz"[d], "kg m/s", "gas momentum, sum of alpha V eps rho u_c");
     d_speed_ = dg.declare(instance_, "max_speed", "m/s", "largest gas speed on a face");
+    d_through_ = dg.declare(instance_, "mass_through_plates", "kg", "gas mass that entered through porous plates since the start (out: negative)");
   }
 
   // A cell smaller than a particle: the averaging is then wrong (SPEC §8: a few diameters).
@@ -305,6 +310,7 @@ class CompressibleGas final : public Component {
     dg.publish(d_lid_p_, time, nl ? pl / nl : 0.0);
     for (int d = 0; d < 3; ++d) dg.publish(d_mom_[d], time, mom[d]);
     dg.publish(d_speed_, time, speed);
+    dg.publish(d_through_, time, mass_through_plates_);
   }
 
   // Cell-centred velocity (mean of the two faces) and pressure gradient.
@@ -401,6 +407,7 @@ class CompressibleGas final : public Component {
     unknown_.resize(nc);
     for (std::size_t c = 0; c < nc; ++c) unknown_[c] = alpha[c] > 0 ? st.gas.merge[c] : static_cast<std::uint32_t>(c);
     face_geometry(st, alpha);
+    plates(st, alpha, eps, rho, B, M, grav);
 
     // Momentum: a_f u_f = b_f - eps_f (p_R - p_L) / h on every open face between two unknowns.
     const std::size_t nf = faces_.size();
@@ -469,6 +476,23 @@ class CompressibleGas final : public Component {
         rhs[uL] -= gf * scale;
         rhs[uR] += gf * scale;
       }
+      // Porous plates: a face from the plate to the unknown next to it.
+      for (Plate& b : plates_) {
+        const auto U = static_cast<Eigen::Index>(b.unknown);
+        if (b.kind == GasBoundary::Kind::inflow) {
+          rhs[U] += b.inflow_mass * scale;
+          continue;
+        }
+        // a q = b - eps (p_b - p_U) / h: q the outward gas velocity; out of the box when q > w_plate,out.
+        const double pU = pn[b.unknown];
+        const double q = iter == 0 ? b.outward_before : b.b / b.a - b.eps * (b.pressure - pU) / (b.a * b.h);
+        b.rho = (q - b.plate_w >= 0 ? pU : b.pressure) / c2_;
+        b.K = dt_ * b.area * b.rho * b.eps * b.eps / (b.a * b.h);
+        b.G = dt_ * b.area * b.rho * b.eps * (b.b / b.a - b.plate_w);
+        // mass out = G + K (p_U - p_b)
+        triplets_.emplace_back(static_cast<int>(U), static_cast<int>(U), b.K * scale);
+        rhs[U] += (b.K * b.pressure - b.G) * scale;
+      }
       matrix_.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
       matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
       if (!analysed_) {
@@ -512,6 +536,24 @@ class CompressibleGas final : public Component {
       mass[uR] += flux;
       u_[f] = (b_[f] - epsf_[f] * (pn[uR] - pn[uL]) / h[F.d]) / a_[f];
     }
+    double through_plates = 0;  // mass into the box this step
+    for (Plate& b : plates_) {
+      double into;
+      if (b.kind == GasBoundary::Kind::inflow) {
+        into = b.inflow_mass;
+        b.outward_before = b.plate_w - b.superficial / b.eps;
+      } else {
+        const double pU = pn[b.unknown];
+        into = -(b.G + b.K * (pU - b.pressure));
+        b.outward_before = b.b / b.a - b.eps * (b.pressure - pU) / (b.a * b.h);
+      }
+      mass[b.unknown] += into;
+      through_plates += into;
+      // The gas velocity at the plate (for the particles: the closed face next to the open cell).
+      wall_u_[b.face] = b.sign * b.outward_before;
+      outward_[b.slot] = b.outward_before;
+    }
+    mass_through_plates_ += through_plates;
     for (std::size_t c = 0; c < nc; ++c) {
       const std::uint32_t U = unknown_[c];
       if (alpha[c] <= 0) {
@@ -532,6 +574,71 @@ class CompressibleGas final : public Component {
     last_iterations_ = iter + 1;
     cell_outputs(st);
     publish(st, ctx.time);
+  }
+
+  // One column's porous plate: the face from the plate to the open cell.
+  struct Plate {
+    GasBoundary::Kind kind = GasBoundary::Kind::pressure;
+    std::uint32_t unknown = 0;  // the pressure unknown next to the plate
+    std::size_t face = 0;       // the closed z face just beyond the open cell
+    std::size_t slot = 0;       // index into outward_ (column, plate)
+    double sign = 1;            // +1: outward is +z (lid), -1: outward is -z (floor)
+    double pressure = 0, superficial = 0, inflow_mass = 0;
+    double area = 0, h = 0, eps = 1, a = 1, b = 0, plate_velocity = 0, plate_w = 0;
+    double outward_before = 0, rho = 0, K = 0, G = 0;
+  };
+
+  // The porous plates of this step: per column, the open cell at the plate,
+  // the distance from the plate to the middle of its open extent, and the
+  // momentum coefficients of the face through the plate (drag per volume of
+  // that cell, implicit; gravity; the plate-relative velocity of last step).
+  void plates(const State& st, const double* alpha, const double* eps, const double* rho, const double* B,
+              const double* M, const Vec3& grav) {
+    plates_.clear();
+    const int nx = spec_.cells[0], ny = spec_.cells[1], nz = spec_.cells[2];
+    const std::size_t columns = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    if (outward_.size() != 2 * columns) outward_.assign(2 * columns, 0.0);
+    for (const GasBoundary& gb : st.gas.boundaries) {
+      const bool lid = gb.wall == "z_hi";
+      const Wall* plate = wall(st, gb.wall.c_str());
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          int k = lid ? nz - 1 : 0;
+          while (k >= 0 && k < nz && alpha[spec_.index(i, j, k)] <= 0) k += lid ? -1 : 1;
+          if (k < 0 || k >= nz) continue;
+          Plate b;
+          b.kind = gb.kind;
+          const std::size_t c = spec_.index(i, j, k);
+          b.unknown = unknown_[c];
+          b.face = static_cast<std::size_t>(face_index(2, i, j, lid ? k + 1 : k));
+          b.slot = (lid ? columns : 0) + static_cast<std::size_t>(i + nx * j);
+          b.sign = lid ? 1 : -1;
+          b.area = spec_.spacing.x() * spec_.spacing.y();
+          const std::size_t U = b.unknown;
+          const int kU = static_cast<int>(U / columns);
+          const double z_plate = plate->point.z();
+          const double far = spec_.origin.z() + (lid ? kU : kU + 1) * spec_.spacing.z();  // the union's far side
+          b.h = std::max(0.5 * std::fabs(far - z_plate), 1e-3 * spec_.spacing.z());
+          b.eps = eps[U];
+          const double er = eps[U] * rho[U], Vu = alpha[U] * spec_.cell_volume();
+          b.a = er / dt_ + (two_way_ ? B[U] / Vu : 0.0);
+          // q: the gas's absolute velocity through the plate, outward; the
+          // mass leaving is rho* eps (q - w_plate,out) A dt.
+          b.plate_velocity = plate->velocity.z();
+          b.plate_w = b.sign * b.plate_velocity;
+          b.outward_before = outward_[b.slot];
+          // The stencils of the faces next to the plate see the gas going through it, not the plate.
+          wall_u_[b.face] = b.sign * b.outward_before;
+          const double drag_src = two_way_ ? b.sign * M[3 * U + 2] / Vu : 0.0;
+          b.b = er * b.outward_before / dt_ + drag_src + er * b.sign * grav.z();
+          b.pressure = gb.value;
+          if (gb.kind == GasBoundary::Kind::inflow) {
+            b.superficial = gb.value;
+            b.inflow_mass = dt_ * b.area * rho[U] * gb.value;
+          }
+          plates_.push_back(b);
+        }
+    }
   }
 
   // A face with a momentum equation: open, and between two unknowns.
@@ -558,7 +665,10 @@ class CompressibleGas final : public Component {
           const int kf = above_floor ? std::min(k + 1, nz) : std::max(k - 1, 0);
           const auto far = static_cast<std::size_t>(face_index(2, i, j, kf));
           const double zf = spec_.origin.z() + kf * spec_.spacing.z(), zp = plate->point.z();
-          const double w = plate->velocity.z();
+          // The gas velocity at the plate: the closed face beyond the small cell (the plate's, or a porous plate's flow).
+          const int kb = above_floor ? k - 1 : k + 1;
+          const auto beyond = static_cast<std::size_t>(face_index(2, i, j, std::clamp(kb, 0, nz)));
+          const double w = face_open_[beyond] <= 0 ? wall_u_[beyond] : plate->velocity.z();
           u_[f] = std::fabs(zf - zp) > 0 ? w + (u_[far] - w) * (z - zp) / (zf - zp) : w;
         }
     for (std::size_t f = 0; f < faces_.size(); ++f)  // side faces inside a pair (none with z-only cuts) and closed faces
@@ -636,13 +746,16 @@ class CompressibleGas final : public Component {
   std::array<std::array<int, 3>, 3> face_dims_{};
   std::vector<double> u_, face_open_, wall_u_, a_, b_, epsf_;
   std::vector<Eigen::Triplet<double>> triplets_;
-  std::vector<std::uint32_t> unknown_, last_unknown_;  // per cell, the pressure unknown it belongs to
+  std::vector<std::uint32_t> unknown_, last_unknown_;
+  std::vector<Plate> plates_;
+  std::vector<double> outward_;  // per column and plate: the gas velocity through it, outward
+  double mass_through_plates_ = 0;  // per cell, the pressure unknown it belongs to
   Eigen::SparseMatrix<double> matrix_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   bool analysed_ = false, mass_initialised_ = false;
   std::int64_t steps_ = 0;
   int last_iterations_ = 0;
-  Diagnostics::Handle d_mass_ = 0, d_iter_ = 0, d_floor_p_ = 0, d_lid_p_ = 0, d_mom_[3] = {0, 0, 0}, d_speed_ = 0;
+  Diagnostics::Handle d_mass_ = 0, d_iter_ = 0, d_floor_p_ = 0, d_lid_p_ = 0, d_mom_[3] = {0, 0, 0}, d_speed_ = 0, d_through_ = 0;
 };
 
 void register_components(Registrar& r) {
