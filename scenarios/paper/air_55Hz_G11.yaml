@@ -1,5 +1,5 @@
 # SPEC.md §1 and §6: the reference bed shaken in air at 55 Hz, Gamma = 11:
-# the vacuum scene (vacuum_55Hz_G11.yaml) plus the gas (air.yaml) in a
+# the vacuum scene (vacuum_55Hz_G11.yaml) plus the gas (base_air.yaml) in a
 # lower box. Expected (Zeilstra et al. 2008): bronze rises to the top within
 # a few seconds. This issue's run: at least 1 s, reported in
 # docs/validation.md against the vacuum run (flight, gap, pressure under the
@@ -9,7 +9,7 @@
 # flight to 4-5 mm; the vacuum scene needed 80 mm for its granular gas. The
 # run's wall_contacts line says how much the lid took part (docs/validation.md).
 extends: vacuum_55Hz_G11.yaml
-include: [air.yaml]
+include: [base_air.yaml]
 
 simulation:
   end_time: 1 s

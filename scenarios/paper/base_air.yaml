@@ -1,5 +1,5 @@
 # The gas of SPEC §3-§4 for the reference box, to `include:` in a paper scene
-# (air_55Hz_G11.yaml, air_130Hz_G10.yaml): air at 1 bar and 20 C on a 2D
+# (air_55Hz_G11.yaml, air_130Hz_G10.yaml; like base.yaml it is not a scene of its own): air at 1 bar and 20 C on a 2D
 # (x, z) grid, one cell across the 0.65 mm depth (the pseudo-2D box, SPEC §3),
 # and the paper's drag closure (Ergun / Wen-Yu, SPEC §4).
 #
