@@ -574,3 +574,25 @@ TEST(GasCoupling, UniformSuspensionRelaxesToTheGasVelocityAtTheAnalyticRate) {
   EXPECT_NEAR((v - u) / want, 1.0, 0.02);
   EXPECT_NEAR(p1 / p0, 1.0, 0.01);
 }
+
+// A cell smaller than a particle: the run goes on with a warning that says
+// why the averaging is then wrong.
+TEST(GasSolver, CellsSmallerThanAParticleAreWarnedAbout) {
+  gftest::TempDir d;
+  d.write("scene.yaml",
+          "simulation: {time_step: 1e-5 s, end_time: 2.4e-4 s, output: out}\n"
+          "species: {glass: {density: 2525 kg/m^3}}\n"
+          "components:\n"
+          "  gravity: {type: gravity}\n"
+          "  box: {type: box, hi: [0.8 mm, 0.65 mm, 1 mm]}\n"
+          "  gas: {type: compressible_gas, lo: [0, 0, 0], hi: [0.8 mm, 0.65 mm, 1 mm], cells: [10, 1, 10]}\n"
+          "  drag: {type: ergun_wen_yu}\n"
+          "  integrator: {type: symplectic_euler}\n"
+          "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0.4 mm, 0.3 mm, 0.5 mm]}]}\n");
+  const auto r = gftest::run_cli("run scene.yaml", d.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("granflow: warning: gas solver 'gas': the cell size 8e-05 m is smaller than the largest particle "
+                       "diameter 0.00011 m; the volume averaging is then wrong"),
+            std::string::npos)
+      << r.err;
+}
