@@ -154,7 +154,7 @@ void update_open_fraction(State& st) {
         alpha[spec.index(i, j, k)] = f[0][static_cast<std::size_t>(i)] * f[1][static_cast<std::size_t>(j)] * f[2][static_cast<std::size_t>(k)];
 }
 
-void couple_particles_to_gas(State& st) {
+void couple_particles_to_gas(State& st, int threads) {
   update_open_fraction(st);
   GridFields& g = *st.grid;
   const GridSpec& spec = g.spec();
@@ -168,7 +168,9 @@ void couple_particles_to_gas(State& st) {
 
   merge_cut_cells(spec, alpha, gc.min_open_fraction, gc.merge);
   gc.weights.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cell_weights(spec, x[i], gc.merge.data(), gc.weights[i]);
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) cell_weights(spec, x[i], gc.merge.data(), gc.weights[i]);
+  });
 
   // Voidage: particle volume per open volume of the (merged) cell.
   double* eps = g.data(id.voidage);
@@ -194,7 +196,8 @@ void couple_particles_to_gas(State& st) {
   if (gc.closure) {
     gc.inputs.resize(n);
     gc.corrections.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
       const CellWeights& w = gc.weights[i];
       double e, rg, ug[3];
       gather<1>(eps, w, &e);
@@ -205,7 +208,8 @@ void couple_particles_to_gas(State& st) {
       const double d = 2 * r[i], ec = std::clamp(e, gc.min_voidage, 1.0);
       gc.inputs[i] = DragInput{ec, d * rg * ec * slip / mu, d, mu};
     }
-    gc.closure->coefficients(gc.inputs.data(), gc.corrections.data(), n);
+    gc.closure->coefficients(gc.inputs.data() + lo, gc.corrections.data() + lo, hi - lo);
+    });
     for (std::size_t i = 0; i < n; ++i) {
       const double F = gc.corrections[i];
       if (!std::isfinite(F) || F < 0)
@@ -235,7 +239,7 @@ void couple_particles_to_gas(State& st) {
   }
 }
 
-void apply_gas_forces(State& st) {
+void apply_gas_forces(State& st, int threads) {
   GridFields& g = *st.grid;
   const GasFieldIds id = find_gas_fields(g);
   GasCoupling& gc = st.gas;
@@ -249,16 +253,22 @@ void apply_gas_forces(State& st) {
   double* drag = g.data(id.drag);
   std::fill_n(drag, 3 * cells, 0.0);
   gc.force.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  gc.drag.resize(n);
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const CellWeights& w = gc.weights[i];
+      double ug[3], gp[3];
+      gather<3>(u, w, ug);
+      gather<3>(gradp, w, gp);
+      const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
+      gc.drag[i] = gc.beta[i] * (Vec3(ug[0], ug[1], ug[2]) - v[i]);
+      gc.force[i] = gc.drag[i] - vol * Vec3(gp[0], gp[1], gp[2]);
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {  // (in particle order: the same sums for any thread count)
     const CellWeights& w = gc.weights[i];
-    double ug[3], gp[3];
-    gather<3>(u, w, ug);
-    gather<3>(gradp, w, gp);
-    const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
-    const Vec3 fd = gc.beta[i] * (Vec3(ug[0], ug[1], ug[2]) - v[i]);
-    gc.force[i] = fd - vol * Vec3(gp[0], gp[1], gp[2]);
     for (int k = 0; k < w.n; ++k)
-      for (int c = 0; c < 3; ++c) drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * fd[c];
+      for (int c = 0; c < 3; ++c) drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * gc.drag[i][c];
   }
 }
 

@@ -143,6 +143,7 @@ struct GasCoupling {
   std::vector<std::uint32_t> merge;
   std::vector<DragInput> inputs;
   std::vector<double> corrections;
+  std::vector<Vec3> drag;
 };
 
 // The open fraction of every cell: the share of its volume inside all of the
@@ -153,7 +154,10 @@ void update_open_fraction(State& state);
 
 // The two halves of the coupling (steps 1 and 3 above); the core calls them
 // around the gas_step stage when a gas component is due.
-void couple_particles_to_gas(State& state);
-void apply_gas_forces(State& state);
+// The per-particle parts run on `threads` threads (granflow/parallel.hpp);
+// the sums onto the grid run in particle order on one, so a run gives the
+// same numbers for any thread count.
+void couple_particles_to_gas(State& state, int threads = 1);
+void apply_gas_forces(State& state, int threads = 1);
 
 }  // namespace granflow

@@ -442,15 +442,16 @@ class CompressibleGas final : public Component {
     }
     Eigen::VectorXd rhs(static_cast<Eigen::Index>(nc)), x(static_cast<Eigen::Index>(nc));
     const double scale = c2_ / V;  // rows in pressure units
-    if (unknown_ != last_unknown_) analysed_ = false;  // another pattern
+    if (unknown_ != last_unknown_ || !analysed_) pattern(nc);  // another sparsity pattern: slots and ordering anew
+    double* val = matrix_.valuePtr();
     int iter = 0;
     double change = 0;
     std::size_t worst = 0;
     for (;; ++iter) {
-      triplets_.clear();
+      std::fill(val, val + matrix_.nonZeros(), 0.0);
       for (std::size_t c = 0; c < nc; ++c) {
         const bool row = volume[c] > 0;  // an unknown of the system; the others keep their value
-        triplets_.emplace_back(static_cast<int>(c), static_cast<int>(c), row ? volume[c] : 1.0);
+        val[diag_slot_[c]] += row ? volume[c] : 1.0;
         rhs[static_cast<Eigen::Index>(c)] = row ? mass[c] * scale : pn[c];
       }
       for (std::size_t f = 0; f < nf; ++f) {
@@ -469,10 +470,11 @@ class CompressibleGas final : public Component {
         }
         K[f] = k;
         G[f] = gf;
-        triplets_.emplace_back(static_cast<int>(uL), static_cast<int>(uL), k * scale);
-        triplets_.emplace_back(static_cast<int>(uR), static_cast<int>(uR), k * scale);
-        triplets_.emplace_back(static_cast<int>(uL), static_cast<int>(uR), -k * scale);
-        triplets_.emplace_back(static_cast<int>(uR), static_cast<int>(uL), -k * scale);
+        const auto& slot = face_slot_[f];
+        val[slot[0]] += k * scale;
+        val[slot[1]] += k * scale;
+        val[slot[2]] -= k * scale;
+        val[slot[3]] -= k * scale;
         rhs[uL] -= gf * scale;
         rhs[uR] += gf * scale;
       }
@@ -490,15 +492,8 @@ class CompressibleGas final : public Component {
         b.K = dt_ * b.area * b.rho * b.eps * b.eps / (b.a * b.h);
         b.G = dt_ * b.area * b.rho * b.eps * (b.b / b.a - b.plate_w);
         // mass out = G + K (p_U - p_b)
-        triplets_.emplace_back(static_cast<int>(U), static_cast<int>(U), b.K * scale);
+        val[diag_slot_[b.unknown]] += b.K * scale;
         rhs[U] += (b.K * b.pressure - b.G) * scale;
-      }
-      matrix_.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
-      matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
-      if (!analysed_) {
-        solver_.analyzePattern(matrix_);
-        analysed_ = true;
-        last_unknown_ = unknown_;
       }
       solver_.factorize(matrix_);
       if (solver_.info() != Eigen::Success)
@@ -641,6 +636,42 @@ class CompressibleGas final : public Component {
     }
   }
 
+  // The pressure matrix's pattern for this grouping of cells into unknowns:
+  // every diagonal, and both off-diagonals of every face between two
+  // unknowns (open or not, so that a face opening or closing keeps the
+  // pattern); the value slots each term adds to; the fill-reducing ordering.
+  void pattern(std::size_t nc) {
+    triplets_.clear();
+    for (std::size_t c = 0; c < nc; ++c) triplets_.emplace_back(static_cast<int>(c), static_cast<int>(c), 1.0);
+    for (const Face& F : faces_) {
+      if (F.L == kNone || F.R == kNone) continue;
+      const auto uL = static_cast<int>(unknown_[static_cast<std::size_t>(F.L)]), uR = static_cast<int>(unknown_[static_cast<std::size_t>(F.R)]);
+      if (uL == uR) continue;
+      triplets_.emplace_back(uL, uR, 1.0);
+      triplets_.emplace_back(uR, uL, 1.0);
+    }
+    matrix_.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
+    matrix_.setFromTriplets(triplets_.begin(), triplets_.end());
+    matrix_.makeCompressed();
+    const double* base = matrix_.valuePtr();
+    auto slot = [&](std::uint32_t r, std::uint32_t c) {
+      return static_cast<std::size_t>(&matrix_.coeffRef(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) - base);
+    };
+    diag_slot_.resize(nc);
+    for (std::size_t c = 0; c < nc; ++c) diag_slot_[c] = slot(static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(c));
+    face_slot_.assign(faces_.size(), {0, 0, 0, 0});
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const Face& F = faces_[f];
+      if (F.L == kNone || F.R == kNone) continue;
+      const std::uint32_t uL = unknown_[static_cast<std::size_t>(F.L)], uR = unknown_[static_cast<std::size_t>(F.R)];
+      if (uL == uR) continue;
+      face_slot_[f] = {slot(uL, uL), slot(uR, uR), slot(uL, uR), slot(uR, uL)};
+    }
+    solver_.analyzePattern(matrix_);
+    analysed_ = true;
+    last_unknown_ = unknown_;
+  }
+
   // A face with a momentum equation: open, and between two unknowns.
   bool solved(std::size_t f) const {
     const Face& F = faces_[f];
@@ -746,6 +777,8 @@ class CompressibleGas final : public Component {
   std::array<std::array<int, 3>, 3> face_dims_{};
   std::vector<double> u_, face_open_, wall_u_, a_, b_, epsf_;
   std::vector<Eigen::Triplet<double>> triplets_;
+  std::vector<std::size_t> diag_slot_;
+  std::vector<std::array<std::size_t, 4>> face_slot_;
   std::vector<std::uint32_t> unknown_, last_unknown_;
   std::vector<Plate> plates_;
   std::vector<double> outward_;  // per column and plate: the gas velocity through it, outward
