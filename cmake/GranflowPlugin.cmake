@@ -8,6 +8,8 @@
 #
 # Options: OUTPUT_DIRECTORY <dir> to put the module elsewhere (tests use it),
 #          NO_INSTALL to keep it out of `cmake --install`.
+include(${CMAKE_CURRENT_LIST_DIR}/GranflowWarnings.cmake)
+
 function(granflow_add_plugin name)
   cmake_parse_arguments(GFP "NO_INSTALL" "OUTPUT_DIRECTORY" "" ${ARGN})
   set(target granflow_plugin_${name})
@@ -24,6 +26,8 @@ function(granflow_add_plugin name)
   endif()
   # The core's contact loop (a header) vectorises with these (see CMakeLists.txt).
   target_compile_options(${target} PRIVATE -fno-math-errno -fno-trapping-math -fopenmp-simd)
+  # granflow's warning set (cmake/GranflowWarnings.cmake), out of tree too.
+  target_compile_options(${target} PRIVATE ${GRANFLOW_WARNING_FLAGS})
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME granflow_${name}
                         CXX_VISIBILITY_PRESET hidden)
   if(GFP_OUTPUT_DIRECTORY)

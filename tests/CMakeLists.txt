@@ -31,6 +31,14 @@ target_include_directories(granflow_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(granflow_unit_tests PRIVATE ${test_defs})
 add_dependencies(granflow_unit_tests granflow ${test_plugins})
 gtest_discover_tests(granflow_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# GCC 12 under -fsanitize (tools/sanitize.sh, -O1) reports -Wmaybe-uninitialized
+# inside libstdc++'s <regex> (std::function moved in _NFA::_M_insert_*), which
+# three unit tests use: a false positive of the kind GCC's manual warns of for
+# sanitizer builds. Off for this target in that build only; everything else,
+# and this target in the normal build, keeps the warning.
+if(GRANFLOW_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(granflow_unit_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
 
 file(GLOB verification_sources CONFIGURE_DEPENDS verification/*.cpp)
 add_executable(granflow_verification_tests ${verification_sources})
