@@ -54,7 +54,7 @@ std::string plugin_list(const RunInfo& info) {
 }
 
 std::string component_prefix(std::size_t k) {
-  char b[32];
+  char b[40];  // room for any size_t
   std::snprintf(b, sizeof b, "components/%03zu/", k);
   return b;
 }
@@ -301,7 +301,7 @@ void Simulation::restore(const fs::path& file) {
   auto vec3s = [&](const char* key, Vec3* out) {
     const auto& v = core.numbers(key);
     if (v.size() != 3 * n) throw core.error(std::string("'") + key + "' has the wrong length");
-    if (n) std::memcpy(out, v.data(), v.size() * sizeof(double));
+    if (n) std::memcpy(static_cast<void*>(out), v.data(), v.size() * sizeof(double));
   };
   auto doubles = [&](const char* key, double* out) {
     const auto& v = core.numbers(key);

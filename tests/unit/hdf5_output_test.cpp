@@ -58,7 +58,9 @@ std::vector<T> read(hid_t f, const std::string& path, hid_t mem_type) {
   for (auto x : dims_of(f, path)) n *= x;
   std::vector<T> v(n);
   hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
-  if (n > 0) EXPECT_GE(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0) << path;
+  if (n > 0) {
+    EXPECT_GE(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0) << path;
+  }
   H5Dclose(d);
   return v;
 }

@@ -10,7 +10,7 @@ TEST(State, ParticleArraysGrowKeepValuesAndZeroNewEntries) {
   ParticleArrays p;
   p.resize(3);
   for (std::size_t i = 0; i < 3; ++i) {
-    p.position()[i] = Vec3(1.0 * i, 2.0, 3.0);
+    p.position()[i] = Vec3(1.0 * static_cast<double>(i), 2.0, 3.0);
     p.id()[i] = static_cast<std::int64_t>(10 + i);
   }
   p.resize(5000);

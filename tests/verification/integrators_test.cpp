@@ -66,7 +66,9 @@ TEST(FreeFlight, SymplecticEulerIsFirstOrderWithTheKnownError) {
     // x_n - x(t_n) = g t dt / 2 with g = -9.81, exactly (round-off aside).
     EXPECT_NEAR(err, -0.5 * kG * T * dt, 1e-12) << "dt " << dt;
     EXPECT_NEAR(x.x(), exact.x(), 1e-12);  // no force in x: exact
-    if (previous != 0) EXPECT_NEAR(previous / err, 2.0, 1e-6);
+    if (previous != 0) {
+      EXPECT_NEAR(previous / err, 2.0, 1e-6);
+    }
     previous = err;
   }
 }

@@ -60,7 +60,7 @@ TEST(Segregation, BronzeOnTopIsTopAndFullySegregated) {
   EXPECT_NEAR(r.thirds[2], 0.75, 0.01);
   EXPECT_NEAR(r.thirds[0], 0.0, 1e-12);
   // Profiles: 2 layers per bin, simple cubic: solids fraction pi/6 in every bin.
-  for (int k = 0; k < 20; ++k) {
+  for (std::size_t k = 0; k < 20; ++k) {
     EXPECT_NEAR(r.volume_fraction[0][k] + r.volume_fraction[1][k], M_PI / 6, 1e-9) << "bin " << k;
     EXPECT_NEAR(r.volume_fraction[1][k], k >= 15 ? M_PI / 6 : 0.0, 1e-9) << "bin " << k;
   }

@@ -43,7 +43,7 @@ class VelocityVerlet final : public Component {
         for (std::size_t i = lo; i < hi; ++i) {
           const double hm = h / m[i], hI = h / I[i];
           const double* a = acc + 3 * static_cast<std::size_t>(s[i]);
-          for (int c = 0; c < 3; ++c) {
+          for (std::size_t c = 0; c < 3; ++c) {
             v[3 * i + c] += f[3 * i + c] * hm + a[c] * h;
             w[3 * i + c] += t[3 * i + c] * hI;
             if constexpr (decltype(with_drift)::value) x[3 * i + c] += v[3 * i + c] * dt;
