@@ -5,4 +5,4 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/tools/build.sh"
 build=${GRANFLOW_BUILD_DIR:-$root/build}
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" --timeout 600
+ctest --output-on-failure -j"${GRANFLOW_JOBS:-$(nproc)}" --timeout 600
