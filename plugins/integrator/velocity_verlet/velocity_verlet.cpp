@@ -46,7 +46,7 @@ class VelocityVerlet final : public Component {
         for (std::size_t i = lo; i < hi; ++i) {
           const double hm = h / m[i], hI = h / I[i];
           const double* a = acc + 3 * static_cast<std::size_t>(s[i]);
-          for (int c = 0; c < 3; ++c) {
+          for (std::size_t c = 0; c < 3; ++c) {
             v[3 * i + c] += f[3 * i + c] * hm + a[c] * h;
             if constexpr (decltype(with_gas)::value) v[3 * i + c] += fg[3 * i + c] * (h / mg[i]);
             w[3 * i + c] += t[3 * i + c] * hI;
