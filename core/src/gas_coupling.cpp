@@ -56,11 +56,11 @@ inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
   f = c - i0;
 }
 
-template <int C>
+template <std::size_t C>
 inline void gather(const double* field, const CellWeights& w, double* out) {
-  for (int c = 0; c < C; ++c) out[c] = 0;
+  for (std::size_t c = 0; c < C; ++c) out[c] = 0;
   for (int k = 0; k < w.n; ++k)
-    for (int c = 0; c < C; ++c) out[c] += w.w[k] * field[static_cast<std::size_t>(w.cell[k]) * C + c];
+    for (std::size_t c = 0; c < C; ++c) out[c] += w.w[k] * field[static_cast<std::size_t>(w.cell[k]) * C + c];
 }
 }  // namespace
 
@@ -142,10 +142,11 @@ void update_open_fraction(State& st) {
   }
   std::vector<double> f[3];
   for (int d = 0; d < 3; ++d) {
-    f[d].resize(static_cast<std::size_t>(spec.cells[d]));
-    for (int i = 0; i < spec.cells[d]; ++i) {
+    const auto du = static_cast<std::size_t>(d);
+    f[du].resize(static_cast<std::size_t>(spec.cells[du]));
+    for (int i = 0; i < spec.cells[du]; ++i) {
       const double a = spec.origin[d] + i * spec.spacing[d], b = a + spec.spacing[d];
-      f[d][static_cast<std::size_t>(i)] = std::clamp((std::min(b, hi[d]) - std::max(a, lo[d])) / spec.spacing[d], 0.0, 1.0);
+      f[du][static_cast<std::size_t>(i)] = std::clamp((std::min(b, hi[d]) - std::max(a, lo[d])) / spec.spacing[d], 0.0, 1.0);
     }
   }
   for (int k = 0; k < spec.cells[2]; ++k)

@@ -375,7 +375,7 @@ void Simulation::restore(const fs::path& file) {
     const auto& f = core.numbers("gas/force");
     if (f.size() != 3 * n) throw core.error("'gas/force' has the wrong length");
     state_.gas.force.resize(n);
-    if (n) std::memcpy(state_.gas.force.data(), f.data(), f.size() * sizeof(double));
+    for (std::size_t i = 0; i < n; ++i) state_.gas.force[i] = Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
   } else {
     state_.gas.force.clear();
   }

@@ -317,8 +317,9 @@ TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
   double solid = 0, solid_grid = 0;
   for (std::size_t i = 0; i < st.particles.size(); ++i) solid += 4.0 / 3.0 * kPi * std::pow(st.particles.radius()[i], 3);
   for (std::size_t c = 0; c < spec.cell_count(); ++c) {
-    for (int d = 0; d < 3; ++d)
-      on_gas[d] += g.data(id.drag_coefficient)[c] * g.data(id.velocity)[3 * c + d] - g.data(id.momentum_source)[3 * c + d];
+    for (std::size_t d = 0; d < 3; ++d)
+      on_gas[static_cast<Eigen::Index>(d)] +=
+          g.data(id.drag_coefficient)[c] * g.data(id.velocity)[3 * c + d] - g.data(id.momentum_source)[3 * c + d];
     if (st.gas.merge[c] == c) {
       double open = 0;
       for (std::size_t q = 0; q < spec.cell_count(); ++q)

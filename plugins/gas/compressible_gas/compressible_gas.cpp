@@ -111,7 +111,7 @@ class CompressibleGas final : public Component {
       throw p.error("cells", "more than 5e7 cells");
     spec_.origin = lo;
     for (int d = 0; d < 3; ++d) spec_.cells[static_cast<std::size_t>(d)] = static_cast<int>(n[static_cast<std::size_t>(d)]);
-    spec_.spacing = (hi - lo).cwiseQuotient(Vec3(n[0], n[1], n[2]).cast<double>());
+    spec_.spacing = (hi - lo).cwiseQuotient(Vec3(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])));
     lo_ = lo;
     hi_ = hi;
     build_faces();
