@@ -3,8 +3,10 @@
 // the isothermal sound speed, the gas column in a shaken closed box, mass
 // conservation over hundreds of cycles, the exchange identity of the
 // coupling, 2D against 3D, and restarts.
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <regex>
 #include <string>
 
 #include "granflow/gas.hpp"
@@ -596,4 +598,25 @@ TEST(GasSolver, CellsSmallerThanAParticleAreWarnedAbout) {
                        "diameter 0.00011 m; the volume averaging is then wrong"),
             std::string::npos)
       << r.err;
+}
+
+// A pressure iteration that does not converge stops the run with an error
+// that names the gas step, the time, the cell and the change (never a
+// silently unconverged gas).
+TEST(GasSolver, PressureThatDoesNotConvergeIsARunErrorNamingStepCellAndChange) {
+  gftest::TempDir d;
+  d.write("scene.yaml",
+          "simulation: {time_step: 2.0833333333333333e-6 s, end_time: 0.001 s, output: out}\n"
+          "species: {glass: {density: 2525 kg/m^3}}\n"
+          "components:\n"
+          "  box: {type: vibrating_box, hi: [8.25 mm, 0.65 mm, 10 mm], frequency: 55 Hz, gamma: 11}\n"
+          "  gas: {type: compressible_gas, lo: [0, 0, -1.32 mm], hi: [8.25 mm, 0.65 mm, 11.22 mm], cells: [3, 1, 38],\n"
+          "        max_iterations: 1}\n");
+  const auto r = gftest::run_cli("run --quiet scene.yaml", d.path());
+  EXPECT_EQ(r.status, 3) << r.err;
+  const std::regex want("gas solver 'gas': the pressure did not converge at gas step 1 \\(t = 2\\.5e-05 s\\) after 1 "
+                        "iterations: the largest change [0-9.e+-]+ Pa is in cell \\([0-9]+, 0, [0-9]+\\), above tolerance x "
+                        "p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step");
+  EXPECT_TRUE(std::regex_search(r.err, want)) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
