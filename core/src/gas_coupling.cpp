@@ -11,6 +11,7 @@
 #include "granflow/errors.hpp"
 #include "granflow/gas.hpp"
 #include "granflow/parallel.hpp"
+#include "granflow/parameters.hpp"
 #include "granflow/state.hpp"
 
 namespace granflow {
@@ -124,6 +125,18 @@ void merge_cut_cells(const GridSpec& spec, const double* open, double min_open, 
           }
         }
       }
+}
+
+void add_gas_boundary(State& st, const Parameters& p, GasBoundary::Kind kind, double value, const std::string& instance) {
+  const std::string& wall = p.string("wall");
+  bool found = false;
+  for (const auto& w : st.walls) found = found || w.name == wall;
+  if (!found)
+    throw p.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box or " +
+                              "vibrating_box component before it");
+  for (const auto& b : st.gas.boundaries)
+    if (b.wall == wall) throw p.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
+  st.gas.boundaries.push_back({wall, kind, value, instance, p.block_location()});
 }
 
 void update_open_fraction(State& st) {

@@ -42,6 +42,7 @@
 namespace granflow {
 
 class GridFields;
+class Parameters;
 struct GridSpec;
 struct State;
 
@@ -118,6 +119,13 @@ struct GasBoundary {
   std::string instance;   // the component, for errors
   SourceLocation location;  // its block in the scene
 };
+
+// What a boundary component does at setup: adds its boundary on the plate
+// named by its string parameter `wall`; an input error at that parameter
+// when the scene has no such wall (yet: the box comes first) or the plate
+// already has a gas boundary.
+void add_gas_boundary(State& state, const Parameters& p, GasBoundary::Kind kind, double value,
+                      const std::string& instance);
 
 // The coupling state, in State::gas. A gas solver sets `active`, the
 // viscosity and the grid (with add_gas_fields) at setup; a drag closure

@@ -26,18 +26,7 @@ class PrescribedInflow final : public Component {
   PrescribedInflow(const Parameters& p, const BuildContext& b) : params_(p), instance_(b.instance) {}
 
   void run(Stage, RunContext& ctx) override {
-    State& st = ctx.state;
-    const std::string& wall = params_.string("wall");
-    bool found = false;
-    for (const auto& w : st.walls) found = found || w.name == wall;
-    if (!found)
-      throw params_.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box " +
-                                      "or vibrating_box component before it");
-    for (const auto& b : st.gas.boundaries)
-      if (b.wall == wall)
-        throw params_.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
-    st.gas.boundaries.push_back({wall, GasBoundary::Kind::inflow, params_.number("superficial_velocity"), instance_,
-                                 params_.block_location()});
+    add_gas_boundary(ctx.state, params_, GasBoundary::Kind::inflow, params_.number("superficial_velocity"), instance_);
   }
 
  private:

@@ -23,21 +23,11 @@ class PrescribedPressure final : public Component {
   static StageMask stages() { return bit(Stage::setup); }
   PrescribedPressure(const Parameters& p, const BuildContext& b) : params_(p), instance_(b.instance) {}
 
-  void run(Stage, RunContext& ctx) override { register_boundary(ctx.state, GasBoundary::Kind::pressure, "pressure"); }
+  void run(Stage, RunContext& ctx) override {
+    add_gas_boundary(ctx.state, params_, GasBoundary::Kind::pressure, params_.number("pressure"), instance_);
+  }
 
  private:
-  void register_boundary(State& st, GasBoundary::Kind kind, const char* value) {
-    const std::string& wall = params_.string("wall");
-    bool found = false;
-    for (const auto& w : st.walls) found = found || w.name == wall;
-    if (!found)
-      throw params_.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box " +
-                                      "or vibrating_box component before it");
-    for (const auto& b : st.gas.boundaries)
-      if (b.wall == wall)
-        throw params_.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
-    st.gas.boundaries.push_back({wall, kind, params_.number(value), instance_, params_.block_location()});
-  }
   Parameters params_;
   std::string instance_;
 };
