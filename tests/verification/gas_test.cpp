@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <regex>
 #include <string>
 
 #include "granflow/gas.hpp"
@@ -614,9 +613,11 @@ TEST(GasSolver, PressureThatDoesNotConvergeIsARunErrorNamingStepCellAndChange) {
           "        max_iterations: 1}\n");
   const auto r = gftest::run_cli("run --quiet scene.yaml", d.path());
   EXPECT_EQ(r.status, 3) << r.err;
-  const std::regex want("gas solver 'gas': the pressure did not converge at gas step 1 \\(t = 2\\.5e-05 s\\) after 1 "
-                        "iterations: the largest change [0-9.e+-]+ Pa is in cell \\([0-9]+, 0, [0-9]+\\), above tolerance x "
-                        "p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step");
-  EXPECT_TRUE(std::regex_search(r.err, want)) << r.err;
+  // (substrings, not <regex>: GCC 12 warns falsely inside <regex> in the sanitizer build)
+  for (const char* part : {"gas solver 'gas': the pressure did not converge at gas step 1 (t = 2.5e-05 s) after 1 iterations: "
+                           "the largest change ",
+                           " Pa is in cell (", ", 0, ",
+                           "), above tolerance x p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
