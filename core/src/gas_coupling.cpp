@@ -21,23 +21,6 @@ DragClosure::~DragClosure() = default;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-GasFieldIds ids_of(const GridFields& g, bool must) {
-  GasFieldIds id;
-  id.voidage = g.find(gas_field::kVoidage);
-  id.velocity = g.find(gas_field::kVelocity);
-  id.pressure = g.find(gas_field::kPressure);
-  id.pressure_gradient = g.find(gas_field::kPressureGradient);
-  id.density = g.find(gas_field::kDensity);
-  id.open_fraction = g.find(gas_field::kOpenFraction);
-  id.drag_coefficient = g.find(gas_field::kDragCoefficient);
-  id.momentum_source = g.find(gas_field::kMomentumSource);
-  id.drag = g.find(gas_field::kDrag);
-  if (must && (id.voidage < 0 || id.velocity < 0 || id.pressure < 0 || id.pressure_gradient < 0 || id.density < 0 ||
-               id.open_fraction < 0 || id.drag_coefficient < 0 || id.momentum_source < 0 || id.drag < 0))
-    throw std::logic_error("the gas grid lacks the standard fields (call add_gas_fields when making it)");
-  return id;
-}
-
 // Weights along one axis: the two centres around coordinate s (in cells,
 // centres at 0.5, 1.5, ...), folded onto the edge cells beyond the grid.
 inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
@@ -76,13 +59,29 @@ GasFieldIds add_gas_fields(GridFields& g) {
   g.add(gas_field::kDragCoefficient, 1);
   g.add(gas_field::kMomentumSource, 3);
   g.add(gas_field::kDrag, 3);
-  GasFieldIds id = ids_of(g, true);
+  GasFieldIds id = find_gas_fields(g);
   std::fill_n(g.data(id.voidage), n, 1.0);
   std::fill_n(g.data(id.open_fraction), n, 1.0);
   return id;
 }
 
-GasFieldIds find_gas_fields(const GridFields& g) { return ids_of(g, true); }
+GasFieldIds find_gas_fields(const GridFields& g) {
+  GasFieldIds id;
+  id.voidage = g.find(gas_field::kVoidage);
+  id.velocity = g.find(gas_field::kVelocity);
+  id.pressure = g.find(gas_field::kPressure);
+  id.pressure_gradient = g.find(gas_field::kPressureGradient);
+  id.density = g.find(gas_field::kDensity);
+  id.open_fraction = g.find(gas_field::kOpenFraction);
+  id.drag_coefficient = g.find(gas_field::kDragCoefficient);
+  id.momentum_source = g.find(gas_field::kMomentumSource);
+  id.drag = g.find(gas_field::kDrag);
+  if ((id.voidage < 0 || id.velocity < 0 || id.pressure < 0 || id.pressure_gradient < 0 || id.density < 0 ||
+               id.open_fraction < 0 || id.drag_coefficient < 0 || id.momentum_source < 0 || id.drag < 0))
+    throw std::logic_error("the gas grid lacks the standard fields (call add_gas_fields when making it)");
+  return id;
+}
+
 
 void cell_weights(const GridSpec& spec, const Vec3& x, const std::uint32_t* merge, CellWeights& out) {
   int i[2], j[2], k[2];

@@ -122,6 +122,15 @@ void Simulation::clear_forces() {
   });
 }
 
+// The two halves of the gas coupling (granflow/gas.hpp), each timed under its own row.
+void Simulation::gas_to_grid() {
+  scheduler_.run_core("gas coupling: voidage and drag", Stage::gas_step,
+                      [&] { couple_particles_to_gas(state_, settings_.threads); });
+}
+void Simulation::gas_to_particles() {
+  scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_, settings_.threads); });
+}
+
 void Simulation::initial_forces(bool settling) {
   RunContext ctx = context();
   ctx.settling = settling;
@@ -132,8 +141,8 @@ void Simulation::initial_forces(bool settling) {
   // not step then (the clock stands still), and a resting bed in still gas
   // feels only buoyancy.
   if (state_.gas.active && !settling) {
-    scheduler_.run_core("gas coupling: voidage and drag", Stage::gas_step, [&] { couple_particles_to_gas(state_, settings_.threads); });
-    scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_, settings_.threads); });
+    gas_to_grid();
+    gas_to_particles();
   }
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
@@ -284,10 +293,9 @@ void Simulation::step_once(bool settling) {
   // coefficient and source), the gas solver advances the gas, the core sets
   // the particles' gas forces for the next gas interval (granflow/gas.hpp).
   const bool gas_due = state_.gas.active && scheduler_.due(Stage::gas_step, index);
-  if (gas_due)
-    scheduler_.run_core("gas coupling: voidage and drag", Stage::gas_step, [&] { couple_particles_to_gas(state_, settings_.threads); });
+  if (gas_due) gas_to_grid();
   scheduler_.run_stage(Stage::gas_step, ctx, index);
-  if (gas_due) scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_, settings_.threads); });
+  if (gas_due) gas_to_particles();
   scheduler_.run_stage(Stage::post_step, ctx, index);
   scheduler_.run_stage(Stage::output, ctx, index);
 }

@@ -372,10 +372,8 @@ void Simulation::restore(const fs::path& file) {
       state_.species_acceleration[s] = Vec3(a[3 * s], a[3 * s + 1], a[3 * s + 2]);
   }
   if (core.has("gas/force")) {
-    const auto& f = core.numbers("gas/force");
-    if (f.size() != 3 * n) throw core.error("'gas/force' has the wrong length");
     state_.gas.force.resize(n);
-    for (std::size_t i = 0; i < n; ++i) state_.gas.force[i] = Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+    vec3s("gas/force", state_.gas.force.data());
   } else {
     state_.gas.force.clear();
   }

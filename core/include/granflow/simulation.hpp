@@ -58,6 +58,8 @@ class Simulation {
   void check_time_step();
   void update_neighbors();
   void initial_forces(bool settling = false);
+  void gas_to_grid();       // particles to the grid: voidage, drag coefficient and source
+  void gas_to_particles();  // the gas forces on the particles for the next gas interval
   void check_start_inside_walls() const;
   struct Inserter {
     std::string instance, type;

@@ -169,7 +169,6 @@ class CompressibleGas final : public Component {
             faces_.push_back(f);
           }
     }
-    face_start_[3] = static_cast<std::int32_t>(faces_.size());
     for (int d = 0; d < 3; ++d) {
       if (d == 1 && spec_.dimensions == 2) continue;
       const auto m = face_dims_[static_cast<std::size_t>(d)];
@@ -385,19 +384,15 @@ class CompressibleGas final : public Component {
       for (std::size_t c = 0; c < nc; ++c) m[c] = alpha[c] * V * eps[c] * rho[c];
       mass_initialised_ = true;
     }
-    // Cells that left the box hand their mass to the nearest open cell of their column.
+    // Cells that left the box hand their mass to the cell their particles
+    // go to (the coupling's merge map: the nearest cell of the column at
+    // least half open, with which any small cut cell between them is merged).
     const std::size_t layer = static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]);
     for (std::size_t c = 0; c < nc; ++c) {
       if (!(alpha[c] <= 0 && m[c] != 0)) continue;
-      const std::size_t col = c % layer;
-      const auto k = static_cast<std::int64_t>(c / layer);
-      std::int64_t best = -1;
-      for (std::int64_t d = 1; d < spec_.cells[2] && best < 0; ++d) {
-        if (k + d < spec_.cells[2] && alpha[col + static_cast<std::size_t>(k + d) * layer] > 0) best = k + d;
-        else if (k - d >= 0 && alpha[col + static_cast<std::size_t>(k - d) * layer] > 0) best = k - d;
-      }
-      if (best < 0) throw RunError("gas solver '" + instance_ + "': a column of the grid has no open cell left");
-      m[col + static_cast<std::size_t>(best) * layer] += m[c];
+      const std::size_t to = st.gas.merge[c];
+      if (to == c) throw RunError("gas solver '" + instance_ + "': a column of the grid has no cell half open left");
+      m[to] += m[c];
       m[c] = 0;
     }
     // Small cut cells join the open cell next to them (the coupling's merge
@@ -415,6 +410,8 @@ class CompressibleGas final : public Component {
     b_.assign(nf, 0.0);
     epsf_.assign(nf, 0.0);
     const double h[3] = {spec_.spacing.x(), spec_.spacing.y(), spec_.spacing.z()};
+    div_.resize(nc);
+    for (std::size_t c = 0; c < nc; ++c) div_[c] = divergence(c);
     for (std::size_t f = 0; f < nf; ++f) {
       const Face& F = faces_[f];
       if (!solved(f)) continue;
@@ -579,7 +576,7 @@ class CompressibleGas final : public Component {
     std::size_t slot = 0;       // index into outward_ (column, plate)
     double sign = 1;            // +1: outward is +z (lid), -1: outward is -z (floor)
     double pressure = 0, superficial = 0, inflow_mass = 0;
-    double area = 0, h = 0, eps = 1, a = 1, b = 0, plate_velocity = 0, plate_w = 0;
+    double area = 0, h = 0, eps = 1, a = 1, b = 0, plate_w = 0;
     double outward_before = 0, rho = 0, K = 0, G = 0;
   };
 
@@ -619,8 +616,7 @@ class CompressibleGas final : public Component {
           b.a = er / dt_ + (two_way_ ? B[U] / Vu : 0.0);
           // q: the gas's absolute velocity through the plate, outward; the
           // mass leaving is rho* eps (q - w_plate,out) A dt.
-          b.plate_velocity = plate->velocity.z();
-          b.plate_w = b.sign * b.plate_velocity;
+          b.plate_w = b.sign * plate->velocity.z();
           b.outward_before = outward_[b.slot];
           // The stencils of the faces next to the plate see the gas going through it, not the plate.
           wall_u_[b.face] = b.sign * b.outward_before;
@@ -735,9 +731,10 @@ class CompressibleGas final : public Component {
     }
     return dv;
   }
+  // d(div u)/dx_d at face f, from the cells' divergences of this step (div_).
   double grad_div(std::size_t f) const {
     const Face& F = faces_[f];
-    return (divergence(static_cast<std::size_t>(F.R)) - divergence(static_cast<std::size_t>(F.L))) / spec_.spacing[F.d];
+    return (div_[static_cast<std::size_t>(F.R)] - div_[static_cast<std::size_t>(F.L)]) / spec_.spacing[F.d];
   }
   // u . grad u_d at face f, first-order upwind; the other components are the
   // mean of the four faces around it.
@@ -773,8 +770,9 @@ class CompressibleGas final : public Component {
   GasFieldIds ids_;
   int mass_field_ = -1;
   std::vector<Face> faces_;
-  std::array<std::int32_t, 4> face_start_{};
+  std::array<std::int32_t, 3> face_start_{};
   std::array<std::array<int, 3>, 3> face_dims_{};
+  std::vector<double> div_;  // div u per cell, from the faces' velocities at the start of the step
   std::vector<double> u_, face_open_, wall_u_, a_, b_, epsf_;
   std::vector<Eigen::Triplet<double>> triplets_;
   std::vector<std::size_t> diag_slot_;
