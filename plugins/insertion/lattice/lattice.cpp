@@ -45,6 +45,7 @@ class Lattice final : public Component {
   // so this component records that it has inserted and does not again.
   void save(CheckpointWriter& w) override { w.put("inserted", true); }
   void load(const CheckpointReader& r) override { inserted_ = r.flag("inserted"); }
+  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(count_); }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;

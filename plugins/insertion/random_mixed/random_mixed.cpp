@@ -57,6 +57,9 @@ class RandomMixed final : public Component {
   // so this component records that it has inserted and does not again.
   void save(CheckpointWriter& w) override { w.put("inserted", true); }
   void load(const CheckpointReader& r) override { inserted_ = r.flag("inserted"); }
+  void plan(ResourcePlan& plan, const RunSettings&) const override {
+    for (const auto& g : groups_) plan.particles += static_cast<double>(g.count);
+  }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;
