@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 // centres at 0.5, 1.5, ...), folded onto the edge cells beyond the grid.
 inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
   const double c = s - 0.5;
-  if (n <= 1 || c <= 0) {
+  if (n <= 1 || !(c > 0)) {  // (a NaN coordinate too: no cell, rather than a cast of NaN)
     i0 = i1 = 0;
     f = 0;
     return;

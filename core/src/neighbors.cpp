@@ -57,8 +57,13 @@ struct NeighborList::Grid {
       rmax = std::max(rmax, p.radius()[i]);
     }
     cell = 2 * rmax + std::max(skin, 0.0);
-    if (!(cell > 0)) cell = 1;
-    const Vec3 extent = hi - lo;
+    if (!(cell > 0) || !std::isfinite(cell)) cell = 1;
+    // A position that is not finite (a blown-up run), or positions further
+    // apart than a double holds, make that axis one cell wide: all pairs
+    // along it are candidates, and no extent of inf or NaN is cast to a count.
+    Vec3 extent = hi - lo;
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(extent[d])) extent[d] = 0;
     auto count = [&](double c) {
       double total = 1;
       for (int d = 0; d < 3; ++d) total *= std::floor(extent[d] / c) + 1;
@@ -70,8 +75,12 @@ struct NeighborList::Grid {
   }
   std::int64_t count() const { return dims[0] * dims[1] * dims[2]; }
   std::int64_t coord(const Vec3& x, int d) const {
-    auto c = static_cast<std::int64_t>((x[d] - lo[d]) / cell);
-    return std::clamp<std::int64_t>(c, 0, dims[static_cast<std::size_t>(d)] - 1);
+    // Clamped as a double first: a position far outside or not finite casts to no integer.
+    const double s = (x[d] - lo[d]) / cell;
+    const std::int64_t top = dims[static_cast<std::size_t>(d)] - 1;
+    if (!(s > 0)) return 0;
+    if (s >= static_cast<double>(top)) return top;
+    return static_cast<std::int64_t>(s);
   }
   std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const { return (cz * dims[1] + cy) * dims[0] + cx; }
   std::uint32_t cell_of(const Vec3& x) const {

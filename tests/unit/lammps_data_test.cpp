@@ -53,3 +53,35 @@ TEST(LammpsData, DensityMismatchAndBrokenFilesAreErrors) {
   EXPECT_THROW(gftest::build(scene("short.data"), d.path()), InputError);
   EXPECT_THROW(gftest::build(scene("nothere.data"), d.path()), InputError);
 }
+
+// A header that claims more atoms than the file has room for is refused
+// before the atoms are read (a 1e12-atom claim in a 200-byte file), and a
+// count that is not a whole number is an input error naming the line
+// (std::stoll threw std::out_of_range and std::invalid_argument out of the
+// plugin: "granflow: internal error: stoll").
+TEST(LammpsData, AtomCountsTheFileCannotHoldOrThatAreNotWholeNumbersAreRefused) {
+  TempDir d;
+  auto refused = [&](const std::string& count) {
+    std::string text = kData;
+    text.replace(text.find("3 atoms"), 1, count);
+    d.write("bed.data", text);
+    try {
+      gftest::build(scene("bed.data"), d.path());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string size = std::to_string(std::string(kData).size() + 12);  // "1000000000000" for "3"
+  std::string e = refused("1000000000000");
+  EXPECT_NE(e.find("bed.data line 3: the header declares 1000000000000 atoms, but this file of " + size +
+                   " bytes has room for at most "),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("atom lines ('id type diameter density x y z', at least 14 bytes each)"), std::string::npos) << e;
+  for (const char* bad : {"99999999999999999999", "-3", "3e0", "3.5"}) {
+    e = refused(bad);
+    EXPECT_NE(e.find("bed.data line 3: '" + std::string(bad) + " atoms': the atom count must be a whole number >= 0"),
+              std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_EQ(refused("3"), "accepted");
+}

@@ -1,3 +1,5 @@
+#include <iterator>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -116,4 +118,24 @@ TEST(Neighbors, BlocksPartitionThePairsByFirstParticle) {
     for (std::size_t k = 0; k < nl.size(); ++k) got.insert({nl.first()[k], nl.second()[k]});
     EXPECT_EQ(got, brute(p, 20e-6)) << blocks << " blocks";
   }
+}
+
+// A blown-up run (a particle flung at 1e284 m/s, or a checkpoint's values)
+// can put particles at infinity or NaN, or further apart than a double
+// holds: the grid then takes that axis as one cell instead of casting inf or
+// NaN to a cell count (undefined behaviour; in practice a cell count of
+// -2^63 and a failed allocation). Found by tests/fuzz/particle_list_fuzzer.
+TEST(Neighbors, PositionsNotFiniteOrFurtherApartThanADoubleHoldsStillBuild) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const Vec3 x[] = {{0, 0, 0}, {90e-6, 0, 0}, {-1e308, 0, 0}, {1e308, 0, 0}, {nan, inf, 0}, {0, 0, -inf}};
+  ParticleArrays p;
+  p.resize(std::size(x));
+  for (std::size_t i = 0; i < std::size(x); ++i) p.position()[i] = x[i], p.radius()[i] = 50e-6;
+  NeighborList nl;
+  nl.request(10e-6);
+  nl.build(p);
+  ASSERT_EQ(nl.size(), 1u);  // only the two that touch
+  EXPECT_EQ(nl.first()[0], 0u);
+  EXPECT_EQ(nl.second()[0], 1u);
+  EXPECT_EQ(nl.spatial_order(p).size(), std::size(x));
 }

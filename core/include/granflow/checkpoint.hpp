@@ -71,6 +71,9 @@ class CheckpointReader {
   double number(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;
   bool flag(const std::string& key) const { return integer(key) != 0; }
+  // A flag every checkpoint of the component has set (an insertion's
+  // "inserted": checkpoints are taken after setup inserts): an error if not.
+  void require_set(const std::string& key, const std::string& why) const;
   const std::string& text(const std::string& key) const;
   const std::vector<double>& numbers(const std::string& key) const;
   const std::vector<std::int64_t>& integers(const std::string& key) const;
@@ -94,6 +97,19 @@ class CheckpointReader {
 inline constexpr const char* kCheckpointFormat = "granflow checkpoint 1";
 void write_checkpoint_file(const std::string& path, const CheckpointData& data);
 // Reads a whole checkpoint; an unreadable, truncated or foreign file is an InputError naming it.
+//
+// What a file may declare is bounded before anything is allocated for it
+// (docs/fuzzing.md): the writer stores every value uncompressed, so the
+// values of all datasets together (strings included) cannot need more bytes
+// than the file has, and no dataset holds more than kCheckpointMaxValues
+// values (neighbour and contact indices are 32-bit, so no run writes more).
+// Only what the writer writes is read: plain groups and datasets of
+// little-endian float64, int64, uint32 or uint8 (rank 0 to 2), and scalar
+// variable-length strings, without filters, links or external storage.
+inline constexpr std::uint64_t kCheckpointMaxValues = std::uint64_t{1} << 32;
 CheckpointData read_checkpoint_file(const std::string& path);
+// The same for a file's bytes in memory (HDF5's core driver); `name` names
+// it in errors. A file and its image read to the same data or the same error.
+CheckpointData read_checkpoint_image(const void* bytes, std::size_t size, const std::string& name);
 
 }  // namespace granflow

@@ -85,7 +85,10 @@ inline Result analyse(const double* z, const double* r, const std::int32_t* spec
     sum[s] += zeta;
     count[s] += 1;
     volume[i] = 4.0 / 3.0 * M_PI * r[i] * r[i] * r[i];
-    const auto k = static_cast<std::size_t>(std::clamp(std::floor(zeta * o.bins), 0.0, static_cast<double>(B - 1)));
+    // (compared before the cast: the zeta of a particle at NaN, in a blown-up
+    // run, counts in the lowest bin instead of being cast to an index)
+    const double b = std::floor(zeta * o.bins);
+    const auto k = b >= 1 ? static_cast<std::size_t>(std::min(b, static_cast<double>(B - 1))) : std::size_t{0};
     vol[s * B + k] += volume[i];
     bin_count[k] += 1;
   }
@@ -123,7 +126,8 @@ inline Result analyse(const double* z, const double* r, const std::int32_t* spec
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return z[a] < z[b]; });
   double part_total[3] = {0, 0, 0}, part_heavy[3] = {0, 0, 0}, seen = 0;
   for (std::size_t i : order) {
-    const int third = std::min(2, static_cast<int>(3 * (seen + 0.5 * volume[i]) / total));
+    const double at = 3 * (seen + 0.5 * volume[i]) / total;  // (NaN for an infinite volume: the bottom third)
+    const int third = at >= 2 ? 2 : at >= 1 ? 1 : 0;
     part_total[third] += volume[i];
     if (static_cast<std::size_t>(species[i]) == h) part_heavy[third] += volume[i];
     seen += volume[i];

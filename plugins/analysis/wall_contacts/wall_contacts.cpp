@@ -70,13 +70,20 @@ class WallContacts final : public Component {
     last_ = r.integers("last_contacts");
     samples_ = r.integer("samples");
     last_step_ = r.integer("last_step");
+    // (counts a run makes: the next sample adds one, the next interval subtracts the step)
+    constexpr std::int64_t kMax = std::int64_t{1} << 62;
+    if (samples_ < 0 || samples_ > kMax || last_step_ < 0 || last_step_ > kMax)
+      throw r.error("'samples' (" + std::to_string(samples_) + ") and 'last_step' (" + std::to_string(last_step_) +
+                    ") must be counts from 0 to 2^62");
     loaded_ = true;
+    checkpoint_ = r.file();
   }
 
  private:
   void declare(RunContext& ctx) {
     const auto& walls = ctx.state.walls;
     std::vector<std::string> names;
+    names.reserve(walls.size());
     for (const auto& w : walls) names.push_back(w.name);
     auto list = [&] {
       std::string s;
@@ -111,9 +118,14 @@ class WallContacts final : public Component {
     if (loaded_) {
       const std::size_t m = walls_.size();
       if (contact_time_.size() != m || clearance_min_.size() != m || peak_.size() != m || last_.size() != m)
-        throw RunError("restart: component '" + instance_ + "' (wall_contacts) watched " +
-                       std::to_string(contact_time_.size()) + " walls in the checkpoint and " + std::to_string(m) +
-                       " in this scene; keep its `walls` as they were");
+        // (a refused restart: the checkpoint's values do not fit, named like its other errors)
+        throw InputError(SourceLocation{checkpoint_, 0, 0},
+                         "component '" + instance_ + "' (wall_contacts): the checkpoint's totals per wall "
+                             "(contact_time, clearance_min, contacts_max, last_contacts: " +
+                             std::to_string(contact_time_.size()) + ", " + std::to_string(clearance_min_.size()) +
+                             ", " + std::to_string(peak_.size()) + ", " + std::to_string(last_.size()) +
+                             " values) do not fit the " + std::to_string(m) +
+                             " walls it watches in this scene; keep its `walls` as they were");
       return;
     }
     contact_time_.assign(walls_.size(), 0.0);
@@ -183,6 +195,7 @@ class WallContacts final : public Component {
   std::vector<std::int64_t> peak_, last_;
   std::int64_t samples_ = 0, last_step_ = 0;
   bool loaded_ = false;
+  std::string checkpoint_;  // the file loaded from, for errors
 };
 
 void register_components(Registrar& r) {

@@ -7,6 +7,7 @@
 // Particles are inserted in id order, so a run does not depend on the order
 // of lines in the file.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +45,13 @@ class LammpsData final : public Component {
   // Checkpoints: a restarted run takes its particles from the checkpoint,
   // so this component records that it has inserted and does not again.
   void save(CheckpointWriter& w) override { w.put("inserted", true); }
-  void load(const CheckpointReader& r) override { inserted_ = r.flag("inserted"); }
+  void load(const CheckpointReader& r) override {
+    r.require_set("inserted", "every checkpoint is taken after setup inserted the particles");
+    inserted_ = true;
+  }
+
+  // (the file is read when the component is built, its size bounded by the file's)
+  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(atoms_.size()); }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;
@@ -60,12 +67,18 @@ class LammpsData final : public Component {
     Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();
   };
 
+  // The shortest atom line, "1 1 1 1 0 0 0": seven fields, six blanks, a newline.
+  static constexpr std::uintmax_t kMinAtomLine = 14;
+
   void read(const Parameters& p, const std::filesystem::path& path, const SpeciesTable& table) {
     std::ifstream in(path);
     if (!in) throw p.error("file", "cannot read '" + path.string() + "'");
+    std::error_code ec;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+    if (ec) throw p.error("file", "cannot read '" + path.string() + "': " + ec.message());
     std::string line;
     long long declared = -1;
-    int lineno = 0;
+    long long lineno = 0;
     enum { header, atoms, velocities, other } section = header;
     auto fail = [&](const std::string& why) {
       throw p.error("file", path.filename().string() + " line " + std::to_string(lineno) + ": " + why);
@@ -84,7 +97,20 @@ class LammpsData final : public Component {
       if (section == header) {
         std::string word;
         ls >> word;
-        if (word == "atoms") declared = std::stoll(first);
+        if (word == "atoms") {
+          long long count = 0;
+          const auto [end, err] = std::from_chars(first.data(), first.data() + first.size(), count);
+          if (err != std::errc{} || end != first.data() + first.size() || count < 0)
+            fail("'" + first + " atoms': the atom count must be a whole number >= 0");
+          // Refused before reading on: a count the file has no room for
+          // (the atoms are stored one per line).
+          if (static_cast<std::uintmax_t>(count) > (file_bytes + 1) / kMinAtomLine)
+            fail("the header declares " + first + " atoms, but this file of " + std::to_string(file_bytes) +
+                 " bytes has room for at most " + std::to_string((file_bytes + 1) / kMinAtomLine) +
+                 " atom lines ('id type diameter density x y z', at least " + std::to_string(kMinAtomLine) +
+                 " bytes each)");
+          declared = count;
+        }
         continue;
       }
       if (section == atoms) {
