@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(build-essential cmake ninja-build git pkg-config
           libeigen3-dev libhdf5-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
-          googletest libgtest-dev clang libclang-rt-14-dev
+          googletest libgtest-dev clang libclang-rt-14-dev clang-format clang-tidy
           python3-h5py python3-matplotlib python3-yaml)  # python3-h5py: tools/check_xdmf.py, which the hdf5 writer's tests run; python3-matplotlib, python3-yaml: tools/render.py (pictures) and its test
 missing=()
 for p in "${packages[@]}"; do

@@ -143,7 +143,7 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   Scenario sc = load_scenario(file);
   ResolvedScenario r = resolve_scenario(sc, reg, loader);
   const std::size_t ncomp = r.components.size();
-  Simulation sim(sc, std::move(r), opt);  // constructors check cross-parameter rules
+  Simulation sim(sc, r, opt);  // constructors check cross-parameter rules
   if (validate_only) {
     std::cout << file << ": valid (" << ncomp << " components, " << sim.settings().steps << " steps of "
               << sim.settings().time_step << " s, " << sc.files.size() << " file" << (sc.files.size() > 1 ? "s" : "")

@@ -23,7 +23,8 @@ namespace {
 
 std::vector<double> flat(const Vec3* v, std::size_t n) {
   std::vector<double> out(3 * n);
-  if (n) std::memcpy(out.data(), v, 3 * n * sizeof(double));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < 3; ++k) out[3 * i + k] = v[i][static_cast<Eigen::Index>(k)];
   return out;
 }
 std::vector<double> flat(const double* v, std::size_t n) { return std::vector<double>(v, v + n); }
@@ -264,6 +265,7 @@ void Simulation::restore(const fs::path& file) {
   const auto& entries = scheduler_.entries();
   {
     std::vector<std::string> inst;
+    inst.reserve(entries.size());
     for (const auto& e : entries) inst.push_back(e.instance);
     if (core.text("components/instances") != joined(inst))
       throw InputError(where, "the checkpoint's components (" + one_line(core.text("components/instances")) +

@@ -235,7 +235,7 @@ class CompressibleGas final : public Component {
     // The grid must cover the box: side walls on the grid's sides, the
     // plates inside it over their whole travel.
     for (int d = 0; d < 2; ++d) {
-      const auto side = static_cast<std::size_t>(2 * d);
+      const std::size_t side = 2 * static_cast<std::size_t>(d);
       const double lo = w[side]->rest[d], hi = w[side + 1]->rest[d], h = spec_.spacing[d];
       if (std::fabs(lo - lo_[d]) > 1e-6 * h || std::fabs(hi - hi_[d]) > 1e-6 * h)
         throw params_.error(std::fabs(lo - lo_[d]) > 1e-6 * h ? "lo" : "hi",
