@@ -39,7 +39,9 @@ artifacts=$build/artifacts/$target
 mkdir -p "$corpus" "$artifacts"
 # The seeds: the target's committed corpus (its top level only: known
 # crashers elsewhere are kept out), and for the scenario loader every scene.
-find "$root/tests/fuzz/corpus/$target" -maxdepth 1 -type f -exec cp {} "$corpus/" \;
+if [ -d "$root/tests/fuzz/corpus/$target" ]; then
+  find "$root/tests/fuzz/corpus/$target" -maxdepth 1 -type f -exec cp {} "$corpus/" \;
+fi
 if [ "$target" = scenario ]; then
   find "$root/scenarios" "$root/tests/data/bad" -name '*.yaml' -exec cp {} "$corpus/" \;
 fi
