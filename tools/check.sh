@@ -19,10 +19,11 @@ fi
 mapfile -t units < <(git ls-files 'core/src/*.cpp' 'plugins/*.cpp' 'apps/*.cpp')
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-# (xargs -P runs one clang-tidy per file on every core; -quiet drops the
+# (-Wno-error: the build's -Werror, for GCC's warnings, is not clang-tidy's business;
+# xargs -P runs one clang-tidy per file on every core; -quiet drops the
 # per-file summary lines, so what is printed is what is wrong)
 if ! printf '%s\n' "${units[@]}" | xargs -P "${GRANFLOW_JOBS:-$(nproc)}" -n 1 \
-    clang-tidy -p "$build" --quiet >"$log" 2>&1; then
+    clang-tidy -p "$build" --quiet --extra-arg=-Wno-error >"$log" 2>&1; then
   grep -E "(warning|error):" -A3 "$log" >&2 || cat "$log" >&2
   echo "tools/check.sh: clang-tidy found the above" >&2
   exit 1

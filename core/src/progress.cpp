@@ -10,8 +10,8 @@
 
 namespace granflow {
 
-Progress::Progress(bool enabled, double start_time, double end_time, std::int64_t steps, std::FILE* out)
-    : enabled_(enabled), start_time_(start_time), end_time_(end_time), steps_(steps), particles_(0), out_(out) {
+Progress::Progress(bool enabled, double /*start_time*/, double end_time, std::int64_t steps, std::FILE* out)
+    : enabled_(enabled), end_time_(end_time), steps_(steps), particles_(0), out_(out) {
   if (!enabled_) return;
   terminal_ = ::isatty(::fileno(out_)) == 1;
   interval_ = terminal_ ? 0.5 : 5.0;  // a terminal line costs nothing to rewrite; a log should not fill up

@@ -115,7 +115,8 @@ CheckpointData Simulation::capture() {
   w.put("walls/history", state_.wall_history);
   w.put("walls/history_width", state_.wall_history_width);
   std::vector<std::int64_t> bits(state_.wall_contacts.size());
-  std::memcpy(bits.data(), state_.wall_contacts.data(), bits.size() * sizeof(std::int64_t));  // the bits, as stored
+  if (!bits.empty())  // (no walls: both pointers may be null, which memcpy may not see)
+    std::memcpy(bits.data(), state_.wall_contacts.data(), bits.size() * sizeof(std::int64_t));  // the bits, as stored
   w.put("walls/contacts", bits);
 
   w.put("species_acceleration", flat(state_.species_acceleration.data(), state_.species_acceleration.size()), 3);
@@ -370,7 +371,8 @@ void Simulation::restore(const fs::path& file) {
     state_.wall_history_width = static_cast<int>(core.integer("walls/history_width"));
     const auto& bits = core.integers("walls/contacts");
     state_.wall_contacts.resize(bits.size());
-    std::memcpy(state_.wall_contacts.data(), bits.data(), bits.size() * sizeof(std::int64_t));
+    if (!bits.empty())  // (found by tests/fuzz/checkpoint_dataset_fuzzer: an empty array, null pointers)
+      std::memcpy(state_.wall_contacts.data(), bits.data(), bits.size() * sizeof(std::int64_t));
   }
   {
     const auto& a = core.numbers("species_acceleration");

@@ -35,7 +35,7 @@ class Progress {
  private:
   void print(std::int64_t steps_done, double time, std::chrono::steady_clock::time_point now);
   bool enabled_, terminal_ = false, printed_ = false;
-  double start_time_, end_time_, interval_ = 5;
+  double end_time_, interval_ = 5;
   std::int64_t steps_, first_step_ = 0;
   std::size_t particles_;
   std::FILE* out_;
