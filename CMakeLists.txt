@@ -34,7 +34,7 @@ add_compile_options(${GRANFLOW_WARNING_FLAGS})
 # plugin folder relative to the core library, so both trees work unchanged.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-file(STRINGS core/include/granflow/version.hpp _api REGEX "^#define GRANFLOW_PLUGIN_API_VERSION [0-9]+")
+file(STRINGS core/include/granflow/version.hpp _api REGEX "^#define GRANFLOW_CORE_PLUGIN_API_VERSION [0-9]+")
 string(REGEX MATCH "[0-9]+$" GRANFLOW_PLUGIN_API_VERSION "${_api}")
 set(GRANFLOW_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/granflow/plugins)
 set(GRANFLOW_TEST_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/granflow/test-plugins)

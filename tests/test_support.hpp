@@ -87,6 +87,9 @@ inline CliResult run_cli(const std::string& args, const fs::path& cwd = {}, cons
   if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && ";
   cmd += plugin_path.empty() ? std::string("env -u GRANFLOW_PLUGIN_PATH ")
                              : "env GRANFLOW_PLUGIN_PATH='" + plugin_path.string() + "' ";
+  // The user's own config file stays out of the tests; a test that wants
+  // one names it in GRANFLOW_TEST_CONFIG.
+  cmd += "GRANFLOW_CONFIG=\"${GRANFLOW_TEST_CONFIG:-/nonexistent/granflow-config.yaml}\" ";
   cmd += std::string("'") + GRANFLOW_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   int raw = std::system(cmd.c_str());
   CliResult r;

@@ -1,5 +1,6 @@
 // granflow command line: run, validate, describe, plugins, reference.
 // Every user error ends in one line "granflow: error: ..." and a non-zero exit.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "granflow/plugin_loader.hpp"
 #include "granflow/scenario.hpp"
 #include "granflow/simulation.hpp"
+#include "granflow/user_config.hpp"
 #include "granflow/version.hpp"
 
 namespace fs = std::filesystem;
@@ -22,10 +24,13 @@ const char* kUsage = R"(usage: granflow <command> [options]
 
 commands:
   run FILE [--output DIR] [--overwrite] [--threads N] [--quiet] [--restart CHECKPOINT]
+           [--allow-scene-plugins]
                      run a scenario; prints where its output went. --restart continues
                      the run that wrote CHECKPOINT (same scene, build and thread count)
                      to end_time, in the checkpoint's folder unless --output is given
-  validate FILE      check a scenario (files, plugins, every parameter) without running it
+  validate FILE [--allow-scene-plugins]
+                     check a scenario (files, plugins, every parameter, the memory and
+                     disk it plans against this machine) without running it
   describe NAME      parameters of a component type, or of a section
                      (simulation, species, plugins, components)
   plugins            list the plugins found, their versions and components
@@ -33,8 +38,25 @@ commands:
                      write the scenario reference (markdown) for all found plugins
   version            print the version and build id
 
-Plugins are searched in folders a scenario names, then GRANFLOW_PLUGIN_PATH, then
+options of every command:
+  --plugin-path DIR  a trusted plugin folder (repeatable)
+
+Plugins are code: they load only from trusted folders, which are --plugin-path,
+`plugin_paths:` in the user config file ($GRANFLOW_CONFIG, else
+~/.config/granflow/config.yaml), GRANFLOW_PLUGIN_PATH, then the built-in folder
+(below). A folder a scene names (`plugins: paths:`) is used only inside those, or
+with --allow-scene-plugins (docs/security.md). The built-in folder:
 )";
+
+// The user's plugin folders (command line first, then the config file),
+// gathered once before the command runs.
+std::vector<fs::path> g_plugin_paths;
+UserConfig g_config;
+
+void add_user_dirs(PluginLoader& loader) {
+  for (const auto& d : g_plugin_paths) loader.add_search_dir(d);
+  for (const auto& d : g_config.plugin_paths) loader.add_search_dir(d);
+}
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -80,6 +102,9 @@ std::string reference(Registry& reg) {
 int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   std::string file;
   RunOptions opt;
+  opt.memory_limit = g_config.memory_limit;
+  opt.disk_reserve = g_config.disk_reserve;
+  bool allow_scene_plugins = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--output" && !validate_only) {
@@ -98,6 +123,8 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
       opt.restart = args[++i];
     } else if (a == "--overwrite" && !validate_only) {
       opt.overwrite = true;
+    } else if (a == "--allow-scene-plugins") {
+      allow_scene_plugins = true;
     } else if (a == "--quiet" || a == "-q") {
       opt.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -111,6 +138,8 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   if (file.empty()) throw Usage(std::string(validate_only ? "validate" : "run") + " needs a scenario FILE");
   Registry reg;
   PluginLoader loader(reg);
+  add_user_dirs(loader);
+  loader.allow_scene_plugins(allow_scene_plugins);
   Scenario sc = load_scenario(file);
   ResolvedScenario r = resolve_scenario(sc, reg, loader);
   const std::size_t ncomp = r.components.size();
@@ -118,7 +147,9 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   if (validate_only) {
     std::cout << file << ": valid (" << ncomp << " components, " << sim.settings().steps << " steps of "
               << sim.settings().time_step << " s, " << sc.files.size() << " file" << (sc.files.size() > 1 ? "s" : "")
-              << ")\n";
+              << "; plans " << sim.plan().particles << " particles, about "
+              << std::round(sim.plan().memory_bytes / 1e5) / 10 << " MB of memory and "
+              << std::round(sim.plan().disk_bytes / 1e5) / 10 << " MB of output)\n";
     return 0;
   }
   fs::path out = sim.run();
@@ -135,6 +166,7 @@ int cmd_describe(const std::vector<std::string>& args) {
   if (name == "components") { std::cout << component_common_schema().doc() << "\n" << schema_text(component_common_schema()); return 0; }
   Registry reg;
   PluginLoader loader(reg);
+  add_user_dirs(loader);
   if (!loader.load_for_component(name)) loader.load_all();
   const ComponentInfo* c = reg.find(name);
   if (!c) {
@@ -148,9 +180,11 @@ int cmd_describe(const std::vector<std::string>& args) {
   return 0;
 }
 
-int cmd_plugins() {
+int cmd_plugins(const std::vector<std::string>& args) {
+  if (!args.empty()) throw Usage("plugins takes no arguments besides --plugin-path DIR");
   Registry reg;
   PluginLoader loader(reg);
+  add_user_dirs(loader);
   auto failures = loader.load_all();
   std::cout << "plugin folders: ";
   bool first = true;
@@ -171,6 +205,7 @@ int cmd_plugins() {
 int cmd_reference(const std::vector<std::string>& args) {
   Registry reg;
   PluginLoader loader(reg);
+  add_user_dirs(loader);
   auto failures = loader.load_all();
   if (!failures.empty()) throw PluginError(failures.front());
   std::string text = reference(reg);
@@ -195,11 +230,20 @@ int main(int argc, char** argv) {
       return args.empty() ? 2 : 0;
     }
     const std::string cmd = args[0];
-    std::vector<std::string> rest(args.begin() + 1, args.end());
+    std::vector<std::string> rest;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] != "--plugin-path") {
+        rest.push_back(args[i]);
+        continue;
+      }
+      if (i + 1 >= args.size()) throw Usage("--plugin-path needs a folder");
+      g_plugin_paths.emplace_back(args[++i]);
+    }
+    g_config = load_user_config();
     if (cmd == "run") return cmd_run(rest, false);
     if (cmd == "validate") return cmd_run(rest, true);
     if (cmd == "describe") return cmd_describe(rest);
-    if (cmd == "plugins") return cmd_plugins();
+    if (cmd == "plugins") return cmd_plugins(rest);
     if (cmd == "reference") return cmd_reference(rest);
     if (cmd == "version" || cmd == "--version") {
       std::cout << "granflow " << version_string() << " (build " << build_id() << ", plugin API "

@@ -8,6 +8,7 @@
 #include <boost/dll/shared_library.hpp>
 
 #include "granflow/plugin.hpp"
+#include "granflow/user_config.hpp"
 
 namespace granflow {
 
@@ -18,16 +19,46 @@ PluginLoader::PluginLoader(Registry& registry) : registry_(registry) {}
 
 void PluginLoader::add_search_dir(const fs::path& dir) { dirs_.push_back(dir); }
 
-fs::path PluginLoader::builtin_plugin_dir() {
-  // The core library lives in <prefix>/lib; plugins in <prefix>/lib/granflow/plugins.
-  // The same holds in the build tree.
-  boost::system::error_code ec;
-  auto here = dll::this_line_location(ec);
-  if (ec) return {};
-  return (fs::path(here.parent_path().string()) / "granflow" / "plugins").lexically_normal();
+namespace {
+
+// The path with every link and `..` resolved (as far as it exists).
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path a = fs::absolute(p, ec);
+  if (ec) a = p;
+  fs::path c = fs::weakly_canonical(a, ec);
+  return ec ? a.lexically_normal() : c;
 }
 
-std::vector<fs::path> PluginLoader::search_dirs() const {
+// Whether `p` is `dir` or lies below it (both resolved).
+bool inside(const fs::path& p, const fs::path& dir) {
+  const fs::path rel = p.lexically_relative(dir);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+bool inside_any(const fs::path& p, const std::vector<fs::path>& dirs) {
+  const fs::path rp = resolved(p);
+  for (const auto& d : dirs)
+    if (inside(rp, resolved(d))) return true;
+  return false;
+}
+
+std::string dirs_text(const std::vector<fs::path>& dirs) {
+  std::vector<std::string> s;
+  for (const auto& d : dirs) s.push_back(d.string());
+  return s.empty() ? "(no folders)" : join(s, ", ");
+}
+
+std::string how_to_allow(const std::string& what) {
+  return "; loading a plugin runs its code. If you trust " + what +
+         ", run with --allow-scene-plugins, or add the folder to GRANFLOW_PLUGIN_PATH, to --plugin-path DIR, or to "
+         "`plugin_paths:` in " +
+         user_config_file().string();
+}
+
+}  // namespace
+
+std::vector<fs::path> PluginLoader::trusted_dirs() const {
   std::vector<fs::path> d = dirs_;
   if (const char* env = std::getenv("GRANFLOW_PLUGIN_PATH")) {
     std::string s = env;
@@ -43,6 +74,48 @@ std::vector<fs::path> PluginLoader::search_dirs() const {
   return d;
 }
 
+
+void PluginLoader::add_scene_dir(const fs::path& dir, const std::string& requester) {
+  if (!allow_scene_plugins_ && !inside_any(dir, trusted_dirs()))
+    throw PluginError("'" + requester + "' asks to load plugins from the folder '" + resolved(dir).string() +
+                      "' (`plugins: paths:`), which is not a trusted plugin folder (trusted: " +
+                      dirs_text(trusted_dirs()) + ")" + how_to_allow("this scene's plugins"));
+  scene_dirs_.push_back(dir);
+}
+
+const PluginRecord& PluginLoader::load_scene_file(const fs::path& file, const std::string& requester) {
+  if (!allow_scene_plugins_ && !inside_any(file, trusted_dirs()))
+    throw PluginError("'" + requester + "' asks to load the plugin file '" + resolved(file).string() +
+                      "' (`plugins: load:`), which is not in a trusted plugin folder (trusted: " +
+                      dirs_text(trusted_dirs()) + ")" + how_to_allow("this scene's plugins"));
+  return load_file(file);
+}
+
+void PluginLoader::check_trusted(const fs::path& file) const {
+  if (inside_any(file, trusted_dirs())) return;
+  if (allow_scene_plugins_ && inside_any(file, scene_dirs_)) return;
+  if (inside_any(file, scene_dirs_))  // (cannot happen: scene folders are accepted only inside trusted ones)
+    throw PluginError("plugin file '" + file.string() + "' is not in a trusted plugin folder");
+  throw PluginError("plugin file '" + file.string() + "' is a link to '" + resolved(file).string() +
+                    "', outside the trusted plugin folders (" + dirs_text(trusted_dirs()) + "); refusing to load it" +
+                    how_to_allow("that file"));
+}
+
+fs::path PluginLoader::builtin_plugin_dir() {
+  // The core library lives in <prefix>/lib; plugins in <prefix>/lib/granflow/plugins.
+  // The same holds in the build tree.
+  boost::system::error_code ec;
+  auto here = dll::this_line_location(ec);
+  if (ec) return {};
+  return (fs::path(here.parent_path().string()) / "granflow" / "plugins").lexically_normal();
+}
+
+std::vector<fs::path> PluginLoader::search_dirs() const {
+  std::vector<fs::path> d = scene_dirs_;
+  for (auto& t : trusted_dirs()) d.push_back(std::move(t));
+  return d;
+}
+
 std::string PluginLoader::file_name_for(const std::string& name) { return "granflow_" + name + ".so"; }
 
 fs::path PluginLoader::find_file(const std::string& name) const {
@@ -54,11 +127,6 @@ fs::path PluginLoader::find_file(const std::string& name) const {
   return {};
 }
 
-static std::string dirs_text(const std::vector<fs::path>& dirs) {
-  std::vector<std::string> s;
-  for (const auto& d : dirs) s.push_back(d.string());
-  return s.empty() ? "(no folders)" : join(s, ", ");
-}
 
 const PluginRecord& PluginLoader::load(const std::string& name_or_path) {
   const bool is_path = name_or_path.find('/') != std::string::npos ||
@@ -69,8 +137,9 @@ const PluginRecord& PluginLoader::load(const std::string& name_or_path) {
     std::string hint = did_you_mean(name_or_path, available());
     throw PluginError("plugin '" + name_or_path + "' not found: no file " + file_name_for(name_or_path) + " in " +
                       dirs_text(search_dirs()) + (hint.empty() ? "" : "; " + hint) +
-                      " (add a folder with `plugins: paths:` in the scenario or GRANFLOW_PLUGIN_PATH)");
+                      " (add a folder with GRANFLOW_PLUGIN_PATH or --plugin-path DIR)");
   }
+  check_trusted(f);
   return load_file(f);
 }
 
@@ -129,6 +198,7 @@ const PluginRecord& PluginLoader::load_file(const fs::path& file) {
 bool PluginLoader::load_for_component(const std::string& type) {
   fs::path f = find_file(type);
   if (f.empty()) return false;
+  check_trusted(f);
   load_file(f);
   return registry_.find(type) != nullptr;
 }

@@ -174,9 +174,14 @@ const ParamSchema& simulation_schema() {
 
 const ParamSchema& plugins_schema() {
   static const ParamSchema s = [] {
-    ParamSchema p("Where to find plugins beyond the built-in folder and GRANFLOW_PLUGIN_PATH.");
-    p.list("paths", ParamType::String).describe("extra plugin folders, relative to the scenario file that names them");
-    p.list("load", ParamType::String).describe("plugins to load by name or file, for plugins whose components are not named after the plugin");
+    ParamSchema p("Where to find plugins beyond the built-in folder and GRANFLOW_PLUGIN_PATH. Plugins are code: a scene "
+                  "may name only folders the user trusts (docs/security.md).");
+    p.list("paths", ParamType::String).describe(
+        "extra plugin folders, relative to the scenario file that names them; accepted only inside a trusted plugin "
+        "folder, or with --allow-scene-plugins (docs/security.md)");
+    p.list("load", ParamType::String).describe(
+        "plugins to load by name or file, for plugins whose components are not named after the plugin; a file must lie "
+        "in a trusted plugin folder (or --allow-scene-plugins)");
     return p;
   }();
   return s;
@@ -240,21 +245,31 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
 
   // Plugins first: component blocks can only be checked once their schemas are known.
   Parameters plugins = validate_parameters(plugins_schema(), section("plugins"), {"section 'plugins'", ""});
+  // A scene's plugin folders and files are refused unless they are trusted
+  // (granflow/plugin_loader.hpp): before anything is loaded.
   if (plugins.has("paths")) {
+    const SourceLocation at = plugins.location("paths");
     for (const auto& p : plugins.strings("paths")) {
       fs::path dir = p;
-      if (dir.is_relative()) dir = dir_of(plugins.location("paths"), sc) / dir;
-      loader.add_search_dir(dir);
+      if (dir.is_relative()) dir = dir_of(at, sc) / dir;
+      try {
+        loader.add_scene_dir(dir, at.file.empty() ? sc.file.string() : at.file);
+      } catch (const PluginError& e) {
+        throw InputError(at, e.what(), "", "paths");
+      }
     }
   }
   if (plugins.has("load")) {
+    const SourceLocation at = plugins.location("load");
     for (const auto& name : plugins.strings("load")) {
       try {
         fs::path f = name;
-        if (name.find('/') != std::string::npos && f.is_relative()) f = dir_of(plugins.location("load"), sc) / f;
-        loader.load(f.string());
+        const bool is_file = name.find('/') != std::string::npos || name.ends_with(".so");
+        if (is_file && f.is_relative()) f = dir_of(at, sc) / f;
+        if (is_file) loader.load_scene_file(f, at.file.empty() ? sc.file.string() : at.file);
+        else loader.load(name);
       } catch (const PluginError& e) {
-        throw InputError(plugins.location("load"), e.what(), "", "load");
+        throw InputError(at, e.what(), "", "load");
       }
     }
   }
@@ -276,6 +291,7 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   st.steps = std::max<std::int64_t>(st.steps, 1);
   std::string out = sim.string("output");
   st.output_dir = out.empty() ? fs::path("runs") / sc.file.stem() : fs::path(out);
+  r.output_given = !out.empty();
   r.overwrite = sim.flag("overwrite");
   st.step_fraction = sim.number("step_fraction");
   st.allow_large_time_step = sim.flag("allow_large_time_step");

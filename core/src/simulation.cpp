@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "granflow/parallel.hpp"
+#include "granflow/user_config.hpp"
 #include "granflow/progress.hpp"
 #include "granflow/version.hpp"
 
@@ -20,7 +21,15 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
   scenario_text_ = to_yaml(scenario.root);
   for (const auto& c : r.components)
     if (c.enabled && c.info && c.info->family == "insertion") inserters_.push_back({c.instance, c.info->name, c.location});
-  if (!options_.output_override.empty()) settings_.output_dir = options_.output_override;
+  if (!options_.output_override.empty()) {
+    settings_.output_dir = options_.output_override;  // the user's choice, anywhere
+  } else if (r.output_given) {
+    // A scene's own choice stays below the working directory or its own folder.
+    const fs::path scene = output_location_.file.empty() ? scenario.file : fs::path(output_location_.file);
+    if (std::string why = scene_output_problem(settings_.output_dir, scene); !why.empty())
+      throw InputError(output_location_, why, "", "output");
+  }
+  settings_.output = std::make_shared<OutputFolder>(settings_.output_dir, overwrite_, output_location_);
   if (options_.threads >= 0) settings_.threads = options_.threads;
   if (settings_.threads == 0) settings_.threads = hardware_threads();
   state_.neighbors.set_blocks(settings_.threads);
@@ -33,12 +42,60 @@ Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions 
   info.build_id = build_id();
   state_.species = r.species;
   state_.species_acceleration.assign(static_cast<std::size_t>(state_.species.size()), Vec3::Zero());
+  std::vector<std::pair<std::string, const Component*>> families;
   for (auto& c : r.components) {
     BuildContext b{c.instance, c.info->name, state_.species, settings_, c.every};
     scheduler_.add({c.instance, c.info->name, instantiate(*c.info, c.params, b), c.info->stages, c.every});
+    families.emplace_back(c.info->family, scheduler_.entries().back().component.get());
     if (c.info->family == "integrator" && (c.info->stages & bit(Stage::initial_integrate))) positions_lead_ = true;
   }
   time_ = settings_.start_time;
+  check_resources(scenario, families);
+}
+
+// The scene's plan against the machine, before anything is read or written
+// (docs/security.md): insertion first (the particle count), then the gas,
+// then the rest (writers, who see the count).
+void Simulation::check_resources(const Scenario& scenario,
+                                 const std::vector<std::pair<std::string, const Component*>>& families) {
+  ResourcePlan plan;
+  for (const char* pass : {"insertion", "gas", ""})
+    for (const auto& [family, c] : families)
+      if (pass[0] ? family == pass : family != "insertion" && family != "gas") c->plan(plan, settings_);
+  // The core's share per particle: state, neighbour list, contact history,
+  // sorting scratch (48.6 MB peak for the 30,000-particle reference bed,
+  // docs/performance.md, is about 1.1 kB a particle with the program itself).
+  constexpr double kCoreBytesPerParticle = 1500, kCheckpointBytesPerParticle = 600, kProgramBytes = 64e6;
+  plan.add_memory(kProgramBytes + plan.particles * kCoreBytesPerParticle,
+                  "the core: " + number_text(plan.particles) + " particles x " + number_text(kCoreBytesPerParticle) +
+                      " bytes + 64 MB");
+  if (settings_.checkpoint.enabled())
+    plan.add_disk(static_cast<double>(settings_.checkpoint.keep + 1) * plan.particles * kCheckpointBytesPerParticle,
+                  "checkpoints: " + std::to_string(settings_.checkpoint.keep + 1) + " x " + number_text(plan.particles) +
+                      " particles x " + number_text(kCheckpointBytesPerParticle) + " bytes");
+  const SourceLocation where{scenario.file.string(), 0, 0};
+  auto gb = [](double b) { return number_text(std::round(b / 1e7) / 100) + " GB"; };
+  const std::string config = user_config_file().string();
+  if (plan.particles > 4.0e9)
+    throw InputError(where, "the scene plans " + number_text(plan.particles) +
+                                " particles; particles are counted with 32-bit indices, at most 4e9");
+  if (plan.grid_cells > 2.0e9)
+    throw InputError(where, "the scene plans " + number_text(plan.grid_cells) + " gas cells; at most 2e9");
+  const double memory = options_.memory_limit > 0 ? options_.memory_limit : machine_memory_bytes();
+  if (memory > 0 && plan.memory_bytes > memory)
+    throw InputError(where, "the scene would need about " + gb(plan.memory_bytes) + " of memory (" + join(plan.memory_items, "; ") + ")" +
+                                ", more than the " + gb(memory) +
+                                (options_.memory_limit > 0 ? " limit (memory_limit in " + config + ")"
+                                                           : " this machine has (a limit can be set with memory_limit in " +
+                                                                 config + ")") +
+                                "; reduce the particles or the grid");
+  const double disk = free_disk_bytes(settings_.output_dir) - options_.disk_reserve;
+  if (plan.disk_bytes > disk)
+    throw InputError(where, "the run would write about " + gb(plan.disk_bytes) + " (" + join(plan.disk_items, "; ") + "), more than the " +
+                                gb(std::max(disk, 0.0)) + " free on the disk of '" + settings_.output_dir.string() +
+                                "'" + (options_.disk_reserve > 0 ? " beyond disk_reserve in " + config : "") +
+                                "; write fewer snapshots (the writer's every / snapshot_every) or fewer fields");
+  planned_ = plan;
 }
 
 Simulation::~Simulation() = default;
@@ -48,34 +105,18 @@ RunContext Simulation::context() {
 }
 
 // The checks that need nothing written: whether the folder can take this run.
-void Simulation::check_output_dir() const {
-  const fs::path& out = settings_.output_dir;
-  std::error_code ec;
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec))
-    throw InputError(output_location_, "output '" + out.string() + "' exists and is not a folder");
-  if (!fs::is_empty(out, ec) && !overwrite_)
-    throw InputError(output_location_,
-                     "output folder '" + out.string() +
-                         "' already holds files (an earlier run?); nothing was written. Choose another "
-                         "`simulation: output:`, pass --output DIR, or allow it with --overwrite",
-                     "", "output");
-}
+void Simulation::check_output_dir() const { settings_.output->check_new_run(); }
 
 void Simulation::prepare_output_dir() {
-  check_output_dir();
-  const fs::path& out = settings_.output_dir;
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw InputError(output_location_, "cannot create output folder '" + out.string() + "': " + ec.message());
-  std::ofstream f(out / "scenario.resolved.yaml");
+  settings_.output->prepare_new_run();
+  std::ofstream f(settings_.output_file("scenario.resolved.yaml"));
   const RunInfo& info = settings_.run_info;
   f << "# granflow " << info.version << " (build " << info.build_id << "), seed " << info.seed << ", started "
     << info.start_time << "\n# plugins:";
   for (const auto& p : info.plugins) f << " " << p.name << " " << p.version << ";";
   f << "\n";
   f << scenario_text_;
-  if (!f) throw RunError("cannot write " + (out / "scenario.resolved.yaml").string());
+  if (!f) throw RunError("cannot write " + (settings_.output_dir / "scenario.resolved.yaml").string());
 }
 
 void Simulation::check_time_step() {
@@ -310,6 +351,7 @@ fs::path Simulation::run() {
   // (first: a bad GRANFLOW_PROGRESS_INTERVAL is refused before anything runs)
   Progress progress(!options_.quiet, settings_.start_time, settings_.end_time, settings_.steps);
   if (!options_.restart.empty()) {
+    continuing_run_ = true;
     restore(options_.restart);  // instead of setup, settling and the output at t0, which the first run did
   } else {
     check_output_dir();  // before a possibly long settling
@@ -345,7 +387,7 @@ fs::path Simulation::run() {
                 state_.particles.size(), static_cast<long long>(settings_.steps - first_step), loop,
                 loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps - first_step) / loop : 0.0,
                 settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()));
-  std::ofstream f(settings_.output_dir / "timing.txt");
+  std::ofstream f(settings_.output_file("timing.txt"));
   scheduler_.write_timing_table(f, wall);
   f << "\n" << settle_summary_ << perf;
   if (!options_.quiet) {

@@ -202,7 +202,8 @@ void Simulation::checkpoint_if_due(bool at_end) {
   scheduler_.run_core("checkpoint", Stage::output, [&] {
     char name[48];
     std::snprintf(name, sizeof name, "checkpoint_%010lld.h5", static_cast<long long>(step_));
-    const fs::path file = settings_.output_dir / name;
+    settings_.output_file(std::string(name) + ".tmp");  // (written first, then renamed)
+    const fs::path file = settings_.output_file(name);
     write_checkpoint(file);
     last_checkpoint_step_ = step_;
     last_checkpoint_wall_ = std::chrono::steady_clock::now();
@@ -277,6 +278,10 @@ void Simulation::restore(const fs::path& file) {
     if (!fs::is_directory(settings_.output_dir, ec))
       throw InputError(where, "the output folder '" + settings_.output_dir.string() +
                                   "' to continue in does not exist; give the run's folder with --output DIR");
+    settings_.output = std::make_shared<OutputFolder>(settings_.output_dir, true, where);
+    // A run continues only a run's own folder (tests restoring by hand need none).
+    if (continuing_run_) settings_.output->continue_run();
+    else settings_.output->read_marker();
   }
   settings_.run_info.start_time = core.text("provenance/start_time");  // the run's, as its files record
 
@@ -452,7 +457,7 @@ void Simulation::restore(const fs::path& file) {
       long long s = -1;
       char tail = 0;
       if (name.size() == 24 && std::sscanf(name.c_str(), "checkpoint_%10lld.h%c", &s, &tail) == 2 && tail == '5' &&
-          s <= step_)
+          s <= step_ && settings_.output->owns(name))  // (only the run's own: `keep` removes them)
         earlier.emplace_back(s, e.path());
     }
     std::sort(earlier.begin(), earlier.end());

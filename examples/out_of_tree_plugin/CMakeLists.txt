@@ -3,7 +3,8 @@
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=PREFIX
 #   cmake --build build && ctest --test-dir build
 # gives build/granflow_stokes_drag.so; a scene finds it through
-# `plugins: paths:` or GRANFLOW_PLUGIN_PATH.
+# GRANFLOW_PLUGIN_PATH or --plugin-path (a scene's `plugins: paths:` only with
+# --allow-scene-plugins: docs/security.md).
 cmake_minimum_required(VERSION 3.22)
 project(stokes_drag_plugin LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)

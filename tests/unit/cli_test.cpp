@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "granflow/progress.hpp"
+#include "granflow/version.hpp"
 #include "test_support.hpp"
 
 using gftest::CliResult;
@@ -130,7 +131,7 @@ TEST(Cli, ExampleScenesValidate) {
 TEST(Cli, PluginsAndDescribeListWhatIsInstalled) {
   CliResult p = run_cli("plugins");
   ASSERT_EQ(p.status, 0) << p.err;
-  EXPECT_NE(p.out.find("velocity_verlet 1.0.0  (API 3, "), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("velocity_verlet 1.0.0  (API " + std::to_string(granflow::kPluginApiVersion) + ", "), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("    gravity  [force]"), std::string::npos) << p.out;
   CliResult d = run_cli("describe lattice");
   ASSERT_EQ(d.status, 0) << d.err;

@@ -405,6 +405,7 @@ TEST(Hdf5Faults, AFileThatCannotBeCreatedIsNamedWithTheComponent) {
   // The file's name is taken by a folder (a stand-in for a folder the run may not write to).
   fs::create_directories(d.path() / "out/particles.h5");
   d.write("out/keep.txt", "earlier results\n");
+  d.write("out/.granflow-run", "particles.h5\n");  // (an earlier run's folder: overwrite may go ahead)
   auto r = gftest::run_cli("run --quiet --overwrite '" + scene.string() + "'", d.path());
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_EQ(r.err.rfind("granflow: run failed: component 'h5' (hdf5): cannot create " +
@@ -420,6 +421,7 @@ TEST(Hdf5Faults, ASidecarThatCannotBeReplacedIsNamedAndTheH5StaysReadable) {
   gftest::TempDir d;
   const fs::path scene = d.write("cloud.yaml", cloud_scene(d.path() / "out"));
   fs::create_directories(d.path() / "out/particles.xmf/taken");
+  d.write("out/.granflow-run", "particles.xmf\n");  // (an earlier run's folder: overwrite may go ahead)
   auto r = gftest::run_cli("run --quiet --overwrite '" + scene.string() + "'", d.path());
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("component 'h5' (hdf5): cannot replace " + (d.path() / "out/particles.xmf").string() + ": "),

@@ -4,11 +4,13 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
 
 #include "granflow/checkpoint.hpp"
+#include "granflow/output_folder.hpp"
 #include "granflow/parameters.hpp"
 #include "granflow/provenance.hpp"
 #include "granflow/stages.hpp"
@@ -53,6 +55,10 @@ struct RunSettings {
   std::int64_t steps = 0;
   std::uint64_t seed = 0;
   std::filesystem::path output_dir;
+  // The gate for every file a run writes (granflow/output_folder.hpp): a
+  // writer asks output_file(name) for its path instead of joining output_dir.
+  std::shared_ptr<OutputFolder> output;
+  std::filesystem::path output_file(const std::string& name) const;
   // Provenance for outputs (scene text, plugins, seed, build, start time).
   RunInfo run_info;
 };
@@ -96,6 +102,20 @@ struct StepLimit {
   std::string detail;       // what sets it, e.g. "glass-glass, k_n = 20 N/m, m_eff = 1.8e-10 kg"
 };
 
+// What a scene plans to use, added up before it runs (docs/security.md):
+// the scene is refused at validate time when the total exceeds what the
+// machine (or the user's config) allows. Components are asked in order,
+// insertion first, so a writer sees the particle count it will write.
+struct ResourcePlan {
+  double particles = 0;     // particles the insertion components will add
+  double grid_cells = 0;    // gas grid cells
+  double memory_bytes = 0;  // a component's own memory (the core adds its per-particle share)
+  double disk_bytes = 0;    // what the run will write
+  std::vector<std::string> memory_items, disk_items;  // what each figure is, for the message
+  void add_memory(double bytes, std::string what) { memory_bytes += bytes, memory_items.push_back(std::move(what)); }
+  void add_disk(double bytes, std::string what) { disk_bytes += bytes, disk_items.push_back(std::move(what)); }
+};
+
 class Component {
  public:
   virtual ~Component() = default;
@@ -111,6 +131,9 @@ class Component {
   // they are on disk.
   virtual void save(CheckpointWriter&) {}
   virtual void load(const CheckpointReader&) {}
+  // Asked once when the simulation is built (no file read yet, nothing
+  // inserted): what this component will add to the plan. Nothing by default.
+  virtual void plan(ResourcePlan&, const RunSettings&) const {}
 };
 
 }  // namespace granflow

@@ -57,6 +57,7 @@ struct ResolvedScenario {
   SpeciesTable species;
   std::vector<ComponentSpec> components;  // in scenario order
   bool overwrite = false;
+  bool output_given = false;  // the scene named `simulation: output:` (else runs/<name>)
   SourceLocation output_location;
   SourceLocation time_step_location;
   std::vector<PluginRecord> plugins;  // loaded for this scene, in load order (provenance)

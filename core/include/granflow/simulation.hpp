@@ -20,6 +20,10 @@ struct RunOptions {
   // scene must be the one that wrote it; the output folder defaults to the
   // checkpoint's folder and may hold the run's files.
   std::filesystem::path restart;
+  // Limits a scene's plan is checked against (granflow/user_config.hpp; 0:
+  // the machine's physical memory, no disk reserve).
+  double memory_limit = 0;  // [bytes]
+  double disk_reserve = 0;  // [bytes]
 };
 
 class Simulation {
@@ -38,6 +42,8 @@ class Simulation {
   const RunSettings& settings() const { return settings_; }
   const Scheduler& scheduler() const { return scheduler_; }
   double time() const { return time_; }
+  // What the scene plans to use (checked against the limits when built).
+  const ResourcePlan& plan() const { return planned_; }
 
   // For tests: set up (settling included) and advance a given number of
   // steps without output folder.
@@ -51,6 +57,8 @@ class Simulation {
   void restore(const std::filesystem::path& file);
 
  private:
+  void check_resources(const Scenario& scenario,
+                       const std::vector<std::pair<std::string, const Component*>>& families);
   void check_output_dir() const;
   void prepare_output_dir();
   void settle();
@@ -71,6 +79,7 @@ class Simulation {
   CheckpointData capture();
   void checkpoint_if_due(bool at_end);
 
+  ResourcePlan planned_;
   std::string scenario_text_;
   RunSettings settings_;
   RunOptions options_;
@@ -82,6 +91,7 @@ class Simulation {
   double time_ = 0;
   std::int64_t step_ = 0;
   bool set_up_ = false;
+  bool continuing_run_ = false;  // restore() for run(): the folder must be a run's
   std::string settle_summary_;
   bool positions_lead_ = false;  // a split integrator drifts before the forces
   // Checkpoints written by this run (oldest first) and when the last was.

@@ -283,7 +283,7 @@ class Segregation final : public Component {
     const auto dir = ctx.settings.output_dir;
     std::error_code ec;
     if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return;
-    std::ofstream f(dir / "segregation.txt");
+    std::ofstream f(ctx.settings.output_file("segregation.txt"));
     f << "# " << line << "\n";
     f << "instance = " << instance_ << "\nheavy_species = " << heavy << "\noutcome = " << seg::position_name(last_.position)
       << "\nmixing_index = " << number_text(last_.mixing_index) << "\nfinal_state_time = " << number_text(since)

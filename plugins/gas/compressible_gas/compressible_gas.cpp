@@ -139,6 +139,20 @@ class CompressibleGas final : public Component {
     mass_through_plates_ = r.number("mass_through_plates");
   }
 
+  // Memory: per cell the fields, faces and the pressure matrix with its
+  // factor (measured on the 25 x 1 x 128 reference grid: about 0.5 MB of
+  // fields; a 3D factor fills in far more, counted generously here); per
+  // particle the coupling's weights, closure inputs and held forces
+  // (docs/performance.md, "The gas": about 220 bytes).
+  void plan(ResourcePlan& plan, const RunSettings&) const override {
+    const double n = static_cast<double>(cells());
+    const double per_cell = spec_.cells[1] == 1 ? 2000.0 : 20000.0;
+    plan.grid_cells += n;
+    plan.add_memory(n * per_cell + plan.particles * 250.0,
+                    "gas '" + instance_ + "': " + number_text(n) + " cells x " + number_text(per_cell) + " bytes + " +
+                        number_text(plan.particles) + " particles x 250 bytes");
+  }
+
  private:
   std::size_t cells() const { return spec_.cell_count(); }
 

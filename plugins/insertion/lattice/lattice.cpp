@@ -44,7 +44,11 @@ class Lattice final : public Component {
   // Checkpoints: a restarted run takes its particles from the checkpoint,
   // so this component records that it has inserted and does not again.
   void save(CheckpointWriter& w) override { w.put("inserted", true); }
-  void load(const CheckpointReader& r) override { inserted_ = r.flag("inserted"); }
+  void load(const CheckpointReader& r) override {
+    r.require_set("inserted", "every checkpoint is taken after setup inserted the particles");
+    inserted_ = true;
+  }
+  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(count_); }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;

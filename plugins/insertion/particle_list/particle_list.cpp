@@ -33,6 +33,7 @@ class ParticleList final : public Component {
   // so this component records that it has inserted and does not again.
   void save(CheckpointWriter& w) override { w.put("inserted", true); }
   void load(const CheckpointReader& r) override { inserted_ = r.flag("inserted"); }
+  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(items_.size()); }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;

@@ -195,8 +195,7 @@ class Hdf5Writer final : public Component {
       : instance_(b.instance), type_(b.type), file_(p.string("file")),
         snapshot_every_(p.integer("snapshot_every")), final_snapshot_(p.flag("final_snapshot")),
         xdmf_(p.flag("xdmf")), grid_(p.flag("grid")) {
-    if (file_.empty() || file_.find('/') != std::string::npos || file_ == "." || file_ == "..")
-      throw p.error("file", "must be a plain file name inside the output folder (no folders), got '" + file_ + "'");
+    if (std::string why = output_name_problem(file_); !why.empty()) throw p.error("file", why);
     xmf_ = fs::path(file_).stem().string() + ".xmf";
     if (xmf_ == file_ || fs::path(file_).stem().empty())
       throw p.error("file", "'" + file_ + "' would collide with its XDMF sidecar '" + xmf_ +
@@ -220,6 +219,20 @@ class Hdf5Writer final : public Component {
     hold_hdf5();
     // This writer reports HDF5 errors itself, as one message naming the file.
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    every_ = b.every;
+  }
+
+  // Snapshots the run will write: one per snapshot_every calls, the call at
+  // t0 included, plus the final one; each holds the chosen fields per particle.
+  void plan(ResourcePlan& plan, const RunSettings& s) const override {
+    double per_particle = 0;
+    for (const auto& f : fields_)
+      per_particle += f == "position" || f == "velocity" || f == "angular_velocity" ? 24 : f == "species" ? 4 : 8;
+    const double calls = std::floor(static_cast<double>(s.steps) / static_cast<double>(every_)) + 1;
+    const double snapshots = std::ceil(calls / static_cast<double>(snapshot_every_)) + (final_snapshot_ ? 1 : 0);
+    plan.add_disk(snapshots * plan.particles * per_particle,
+                  "writer '" + instance_ + "' (hdf5): " + number_text(snapshots) + " snapshots x " +
+                      number_text(plan.particles) + " particles x " + number_text(per_particle) + " bytes");
   }
 
   ~Hdf5Writer() override {
@@ -304,8 +317,9 @@ class Hdf5Writer final : public Component {
   // A restarted run: the file as it was at the checkpoint (see load()).
   void reopen(const RunContext& ctx) {
     resume_ = false;
-    path_ = ctx.settings.output_dir / file_;
-    xmf_path_ = ctx.settings.output_dir / xmf_;
+    path_ = ctx.settings.output_file(file_);
+    xmf_path_ = ctx.settings.output_file(xmf_);
+    ctx.settings.output_file(xmf_ + ".tmp");
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_file_locking(fapl, false, true);
     hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
@@ -461,8 +475,9 @@ class Hdf5Writer final : public Component {
 
   // ---- the file --------------------------------------------------------------------
   void open(const RunContext& ctx) {
-    path_ = ctx.settings.output_dir / file_;
-    xmf_path_ = ctx.settings.output_dir / xmf_;
+    path_ = ctx.settings.output_file(file_);
+    xmf_path_ = ctx.settings.output_file(xmf_);
+    ctx.settings.output_file(xmf_ + ".tmp");  // (the sidecar is rewritten through it)
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     // No lock: a reader (ParaView, h5py) may open the file while the run goes
     // on; it sees the file as of the last flush.
@@ -822,6 +837,7 @@ class Hdf5Writer final : public Component {
   long long snapshot_every_;
   bool final_snapshot_, xdmf_, grid_;
   std::vector<std::string> fields_;
+  long long every_ = 1;
   fs::path path_, xmf_path_;
   Id file_id_, snapshots_, series_, series_time_, series_step_, grid_group_;
   std::vector<Id> series_values_, series_vectors_;

@@ -36,8 +36,7 @@ class ScalarSeries final : public Component {
   static StageMask stages() { return bit(Stage::output) | bit(Stage::finish); }
 
   ScalarSeries(const Parameters& p, const BuildContext& b) : file_(p.string("file")) {
-    if (file_.empty() || file_.find('/') != std::string::npos)
-      throw p.error("file", "must be a plain file name (no folders), got '" + file_ + "'");
+    if (std::string why = output_name_problem(file_); !why.empty()) throw p.error("file", why);
     for (int s = 0; s < b.species.size(); ++s) names_.push_back(b.species[s].name);
   }
 
@@ -48,7 +47,7 @@ class ScalarSeries final : public Component {
     }
     std::ostringstream row;
     if (!out_.is_open()) {
-      path_ = ctx.settings.output_dir / file_;
+      path_ = ctx.settings.output_file(file_);
       if (resume_bytes_ >= 0) {  // a restarted run: continue the file where the checkpoint left it
         if (::truncate(path_.c_str(), static_cast<off_t>(resume_bytes_)) != 0)
           throw RunError("cannot cut " + path_.string() + " back to its size at the checkpoint");
