@@ -17,7 +17,7 @@ species:
 components:
   bed:
     type: lammps_data
-    file: ../../shared/bench/bed_settled.data
+    file: ../build/bench/bed_settled.data
     species: [bronze, glass]
     velocity: [0, 0, -0.312263 m/s]
   gravity: {type: gravity}

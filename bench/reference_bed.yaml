@@ -5,7 +5,7 @@
 # The box is the fixture's (12 mm high, as the peers run it) and is moved as a
 # whole (vibrating_box) instead of the peers' equivalent box-frame gravity.
 # The peers work in the box frame with gravity g_z(t) = -g - A w^2 sin(w t)
-# (shared/bench/README.md), which is a box moving as z = -A sin(w t), i.e.
+# (bench/data/README.md, bench/peers/README.md), which is a box moving as z = -A sin(w t), i.e.
 # phase pi here; they start the bed at rest in that frame, so here the bed
 # starts with the box's velocity at t = 0, -A w = -Gamma g / w = -0.312263 m/s:
 # the same motion relative to the box.
@@ -24,7 +24,7 @@ species:
 components:
   bed:
     type: lammps_data
-    file: ../../shared/bench/bed_settled.data
+    file: ../build/bench/bed_settled.data
     species: [bronze, glass]
     velocity: [0, 0, -0.312263 m/s]
   gravity: {type: gravity}

@@ -5,7 +5,7 @@
 # solver and of the coupling (from the timing table), and peak memory.
 #   bash bench/run_coupled_scene.sh            # 10,000 steps
 #   STEPS=2400 bash bench/run_coupled_scene.sh # shorter
-# Needs ../shared/bench/bed_settled.data beside the repository (as
+# The bed comes from the repository (bench/unpack_bed.sh; as
 # bench/run_reference_bed.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,8 +13,9 @@ steps=${STEPS:-10000}
 work=${WORK:-/tmp/granflow-bench-gas}
 mkdir -p "$work"
 bash "$root/tools/build.sh" >/dev/null
+bed=$(bash "$root/bench/unpack_bed.sh")
 end=$(python3 -c "print($steps * 2.08e-6)")
-sed "s|end_time: 0.0208 s.*|end_time: $end s|; s|file: ../../shared/bench/bed_settled.data|file: $root/../shared/bench/bed_settled.data|" \
+sed "s|end_time: 0.0208 s.*|end_time: $end s|; s|file: ../build/bench/bed_settled.data|file: $bed|" \
   "$root/bench/coupled_scene.yaml" > "$work/with_gas.yaml"
 # Without gas: the same file less the gas solver's block and the closure.
 python3 - "$work/with_gas.yaml" "$work/no_gas.yaml" <<'PY'

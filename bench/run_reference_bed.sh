@@ -12,10 +12,11 @@ steps=${STEPS:-10000}
 work=${WORK:-/tmp/granflow-bench}
 mkdir -p "$work"
 bash "$root/tools/build.sh" >/dev/null
+bed=$(bash "$root/bench/unpack_bed.sh")
 dt=2.08e-6
 end=$(python3 -c "print($steps * $dt)")
 scene="$work/reference_bed.yaml"
-sed "s|end_time: 0.0208 s.*|end_time: $end s|; s|file: ../../shared/bench/bed_settled.data|file: $root/../shared/bench/bed_settled.data|" \
+sed "s|end_time: 0.0208 s.*|end_time: $end s|; s|file: ../build/bench/bed_settled.data|file: $bed|" \
   "$root/bench/reference_bed.yaml" > "$scene"
 results="$work/results.txt"
 : > "$results"

@@ -15,12 +15,13 @@ counts=${COUNTS:-"1000 3000 10000 30000 100000 300000 1000000"}
 work=${WORK:-/tmp/granflow-scaling}
 mkdir -p "$work"
 bash "$root/tools/build.sh" >/dev/null
+bed=$(bash "$root/bench/unpack_bed.sh")
 end=$(python3 -c "print($steps * 2.08e-6)")
 printf "%9s %10s %14s %14s %16s %14s %8s\n" particles steps "p-steps/s" "ns/p-step" "neigh ns/p-step" "ms/build" builds
 for n in $counts; do
-  read -r length got < <(python3 "$root/bench/scaling/make_bed.py" "$root/../shared/bench/bed_settled.data" "$n" "$work/bed_$n.data")
+  read -r length got < <(python3 "$root/bench/scaling/make_bed.py" "$bed" "$n" "$work/bed_$n.data")
   sed -e "s|end_time: 0.0208 s.*|end_time: $end s|" \
-      -e "s|file: ../../shared/bench/bed_settled.data|file: $work/bed_$n.data|" \
+      -e "s|file: ../build/bench/bed_settled.data|file: $work/bed_$n.data|" \
       -e "s|hi: \[8.25 mm, 0.65 mm, 12 mm\]|hi: [$length m, 0.65 mm, 12 mm]|" \
       -e "s|  seed: 1|  seed: 1\n  threads: $threads|" \
       -e "/series:/d" "$root/bench/reference_bed.yaml" > "$work/scene_$n.yaml"

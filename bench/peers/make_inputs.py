@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Write the LAMMPS and LIGGGHTS inputs of the peer benchmark (standard library only).
 
-The problem is the one described in ../../../shared/bench/README.md (granflow's
-shared fixture) and SPEC.md section 2: the settled reference bed, particles only,
+The problem is the one described in bench/data/README.md (granflow's
+settled reference bed) and SPEC.md section 2: the settled reference bed, particles only,
 shaken at f = 55 Hz, Gamma = 11 with the walls still and the vibration applied as a
 time-dependent gravity in the box frame,
 
@@ -25,10 +25,9 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_FIXTURE = os.path.normpath(
-    os.path.join(HERE, "..", "..", "..", "shared", "bench", "bed_settled.data"))
-if not os.path.exists(DEFAULT_FIXTURE):
-    DEFAULT_FIXTURE = "/work/shared/bench/bed_settled.data"
+# The repository's own copy of the bed (bench/data/), unpacked by
+# bench/unpack_bed.sh into the build folder (run_peers.sh does that first).
+DEFAULT_FIXTURE = os.path.normpath(os.path.join(HERE, "..", "..", "build", "bench", "bed_settled.data"))
 
 
 def read_header(path):
@@ -57,7 +56,7 @@ def read_header(path):
 
 def params_block(a, natoms, ntypes, box, fixture):
     """(name, value, comment) for every variable, in the order they are written."""
-    src = "shared/bench/README.md"
+    src = "bench/data/README.md"
     rows = [
         ("fixture", fixture, "settled reference bed, %d particles (%s)" % (natoms, src)),
         ("nsteps", a.steps, "number of steps timed (%s: 10,000)" % src),

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes a LAMMPS data file of about N particles cut from, or tiled from, the
-shared settled bed (../shared/bench/bed_settled.data): fewer than 30,000 keeps
+settled reference bed (bench/data/, unpacked by bench/unpack_bed.sh): fewer than 30,000 keeps
 the particles that lie wholly in x < L; more repeats the bed along x (the bed
 was settled against walls at x = 0 and x = 8.25 mm, so tiles touch without
 overlapping). Prints the box length in metres.
