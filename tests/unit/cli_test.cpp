@@ -1,5 +1,7 @@
 // The command line as a user meets it: every kind of bad input gives one
 // clear line and a non-zero exit, no crash, and writes nothing.
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -28,24 +30,42 @@ void expect_clean_failure(const CliResult& r, const std::string& what) {
 
 }  // namespace
 
-TEST(Cli, EveryBadInputGivesOneClearErrorAndWritesNothing) {
-  const fs::path dir = gftest::source_dir() / "tests/data/bad";
-  int cases = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const fs::path file = entry.path();
-    std::string first;
-    std::getline(std::ifstream(file) >> std::ws, first);
-    ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << file << " lacks its '# expect: REGEX' line";
-    const std::regex expect(first.substr(10));
-    TempDir cwd;
-    CliResult r = run_cli("run --quiet '" + file.string() + "'", cwd.path(), gftest::test_plugin_dir());
-    expect_clean_failure(r, file.filename().string());
-    EXPECT_TRUE(std::regex_search(r.err, expect)) << file.filename() << "\n  got:  " << r.err << "  want: " << first;
-    EXPECT_TRUE(fs::is_empty(cwd.path())) << file.filename() << " left files behind";
-    ++cases;
-  }
-  EXPECT_GE(cases, 25);
+// Each file of tests/data/bad is its own test case, named after the file
+// (File/BadInput.GivesOneClearErrorAndWritesNothing/<file stem>), so that a
+// failure names the input. Its first line is `# expect: REGEX`.
+std::vector<std::string> bad_input_files() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(gftest::source_dir() / "tests/data/bad"))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
+
+class BadInput : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadInput, GivesOneClearErrorAndWritesNothing) {
+  const fs::path file = gftest::source_dir() / "tests/data/bad" / GetParam();
+  std::string first;
+  std::getline(std::ifstream(file) >> std::ws, first);
+  ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << file << " lacks its '# expect: REGEX' line";
+  const std::regex expect(first.substr(10));
+  TempDir cwd;
+  CliResult r = run_cli("run --quiet '" + file.string() + "'", cwd.path(), gftest::test_plugin_dir());
+  expect_clean_failure(r, file.filename().string());
+  EXPECT_TRUE(std::regex_search(r.err, expect)) << file.filename() << "\n  got:  " << r.err << "  want: " << first;
+  EXPECT_TRUE(fs::is_empty(cwd.path())) << file.filename() << " left files behind";
+}
+
+std::string case_name(const ::testing::TestParamInfo<std::string>& param) {
+  std::string n = fs::path(param.param).stem().string();
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(File, BadInput, ::testing::ValuesIn(bad_input_files()), case_name);
+
+TEST(Cli, TheBadInputCasesAreThere) { EXPECT_GE(bad_input_files().size(), 49u); }
 
 TEST(Cli, UnreadableScenarioFiles) {
   TempDir d;
