@@ -95,7 +95,7 @@ void OutputFolder::continue_run() {
 fs::path OutputFolder::claim(const std::string& name) {
   if (std::string why = output_name_problem(name); !why.empty())
     throw InputError(where_, "cannot write into the output folder: " + why);
-  const fs::path p = dir_ / name;
+  fs::path p = dir_ / name;
   std::error_code ec;
   const auto st = fs::symlink_status(p, ec);
   if (recorded_.count(name) && !fs::is_symlink(st)) return p;

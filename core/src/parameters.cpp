@@ -32,7 +32,7 @@ ParamSpec& ParamSpec::default_number(double v) { def_number = v; has_default = t
 ParamSpec& ParamSpec::default_integer(long long v) { def_integer = v; has_default = true; return *this; }
 ParamSpec& ParamSpec::default_bool(bool v) { def_bool = v; has_default = true; return *this; }
 ParamSpec& ParamSpec::default_string(std::string v) { def_string = std::move(v); has_default = true; return *this; }
-ParamSpec& ParamSpec::default_vec3(Vec3 v) { def_vec3 = v; has_default = true; return *this; }
+ParamSpec& ParamSpec::default_vec3(const Vec3& v) { def_vec3 = v; has_default = true; return *this; }
 ParamSpec& ParamSpec::default_numbers(std::vector<double> v) { def_numbers = std::move(v); has_default = true; return *this; }
 ParamSpec& ParamSpec::at_least(double v) { min = v; min_exclusive = false; return *this; }
 ParamSpec& ParamSpec::above(double v) { min = v; min_exclusive = true; return *this; }
@@ -386,7 +386,7 @@ Parameters validate_parameters(const ParamSchema& schema, const YNode& node, con
 
 // ---- documentation ---------------------------------------------------------
 
-static std::string md_escape(std::string s) {
+static std::string md_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     if (c == '|') o += "\\|";

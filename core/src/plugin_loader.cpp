@@ -45,6 +45,7 @@ bool inside_any(const fs::path& p, const std::vector<fs::path>& dirs) {
 
 std::string dirs_text(const std::vector<fs::path>& dirs) {
   std::vector<std::string> s;
+  s.reserve(dirs.size());
   for (const auto& d : dirs) s.push_back(d.string());
   return s.empty() ? "(no folders)" : join(s, ", ");
 }

@@ -15,7 +15,7 @@ namespace granflow {
 
 namespace fs = std::filesystem;
 
-Simulation::Simulation(const Scenario& scenario, ResolvedScenario r, RunOptions options)
+Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunOptions options)
     : settings_(r.settings), options_(std::move(options)), overwrite_(r.overwrite || options_.overwrite),
       output_location_(r.output_location), time_step_location_(r.time_step_location), rng_(r.settings.seed) {
   scenario_text_ = to_yaml(scenario.root);

@@ -137,6 +137,7 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, int thread
 std::vector<std::size_t> ParticleArrays::page_offsets() const {
   auto fs = const_cast<ParticleArrays*>(this)->fields();
   std::vector<std::size_t> r;
+  r.reserve(fs.size());
   for (auto& f : fs) r.push_back(reinterpret_cast<std::uintptr_t>(*f.ptr) % kPage);
   return r;
 }

@@ -21,16 +21,17 @@ std::string Dimension::str() const {
 
 namespace {
 
-Unit U(double f, int L, int M, int T, int K = 0) { return Unit{f, Dimension{{L, M, T, K}}}; }
+// A unit: its factor to SI and its exponents of m, kg, s and K.
+Unit unit_of(double f, int L, int M, int T, int K = 0) { return Unit{f, Dimension{{L, M, T, K}}}; }
 
 const std::map<std::string, Unit, std::less<>>& symbols() {
   static const std::map<std::string, Unit, std::less<>> table{
-      {"m", U(1, 1, 0, 0)},      {"g", U(1e-3, 0, 1, 0)},   {"s", U(1, 0, 0, 1)},
-      {"K", U(1, 0, 0, 0, 1)},   {"Hz", U(1, 0, 0, -1)},    {"N", U(1, 1, 1, -2)},
-      {"Pa", U(1, -1, 1, -2)},   {"J", U(1, 2, 1, -2)},     {"W", U(1, 2, 1, -3)},
-      {"bar", U(1e5, -1, 1, -2)}, {"atm", U(101325, -1, 1, -2)}, {"min", U(60, 0, 0, 1)},
-      {"h", U(3600, 0, 0, 1)},   {"rad", U(1, 0, 0, 0)},    {"deg", U(M_PI / 180, 0, 0, 0)},
-      {"%", U(0.01, 0, 0, 0)},   {"L", U(1e-3, 3, 0, 0)},   {"1", U(1, 0, 0, 0)},
+      {"m", unit_of(1, 1, 0, 0)},      {"g", unit_of(1e-3, 0, 1, 0)},   {"s", unit_of(1, 0, 0, 1)},
+      {"K", unit_of(1, 0, 0, 0, 1)},   {"Hz", unit_of(1, 0, 0, -1)},    {"N", unit_of(1, 1, 1, -2)},
+      {"Pa", unit_of(1, -1, 1, -2)},   {"J", unit_of(1, 2, 1, -2)},     {"W", unit_of(1, 2, 1, -3)},
+      {"bar", unit_of(1e5, -1, 1, -2)}, {"atm", unit_of(101325, -1, 1, -2)}, {"min", unit_of(60, 0, 0, 1)},
+      {"h", unit_of(3600, 0, 0, 1)},   {"rad", unit_of(1, 0, 0, 0)},    {"deg", unit_of(M_PI / 180, 0, 0, 0)},
+      {"%", unit_of(0.01, 0, 0, 0)},   {"L", unit_of(1e-3, 3, 0, 0)},   {"1", unit_of(1, 0, 0, 0)},
   };
   return table;
 }
@@ -138,15 +139,13 @@ Quantity parse_quantity(std::string_view text) {
   // part of it only when followed by a digit or sign (so "5 e" is not "5e").
   std::size_t n = 0;
   while (n < t.size()) {
-    char c = t[n];
-    if ((c >= '0' && c <= '9') || c == '.' || ((c == '-' || c == '+') && (n == 0 || t[n - 1] == 'e' || t[n - 1] == 'E'))) {
-      ++n;
-    } else if ((c == 'e' || c == 'E') && n > 0 && n + 1 < t.size() &&
-               ((t[n + 1] >= '0' && t[n + 1] <= '9') || t[n + 1] == '-' || t[n + 1] == '+')) {
-      ++n;
-    } else {
-      break;
-    }
+    const char c = t[n];
+    const bool digit_or_sign = (c >= '0' && c <= '9') || c == '.' ||
+                               ((c == '-' || c == '+') && (n == 0 || t[n - 1] == 'e' || t[n - 1] == 'E'));
+    const bool exponent = (c == 'e' || c == 'E') && n > 0 && n + 1 < t.size() &&
+                          ((t[n + 1] >= '0' && t[n + 1] <= '9') || t[n + 1] == '-' || t[n + 1] == '+');
+    if (!digit_or_sign && !exponent) break;
+    ++n;
   }
   Quantity q;
   if (n == 0 || !parse_number(t.substr(0, n), q.value))

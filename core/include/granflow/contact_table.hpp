@@ -67,6 +67,7 @@ class ContactTable {
   void resolve_walls(const std::vector<Wall>& walls) {
     wall_.assign(walls.size(), make_(base_));
     std::vector<std::string> names;
+    names.reserve(walls.size());
     for (const auto& w : walls) names.push_back(w.name);
     if (!params_.has("walls")) return;
     for (const auto& item : params_.blocks("walls")) {

@@ -55,7 +55,7 @@ struct ParamSpec {
   ParamSpec& default_integer(long long v);
   ParamSpec& default_bool(bool v);
   ParamSpec& default_string(std::string v);
-  ParamSpec& default_vec3(Vec3 v);
+  ParamSpec& default_vec3(const Vec3& v);
   ParamSpec& default_numbers(std::vector<double> v);
   ParamSpec& at_least(double v);         // min, inclusive
   ParamSpec& above(double v);            // min, exclusive

@@ -15,7 +15,8 @@
 #include "granflow/version.hpp"
 
 extern "C" {
-struct granflow_plugin_descriptor {
+// (a C struct across the library boundary: named like the C symbol, not a C++ type)
+struct granflow_plugin_descriptor {  // NOLINT(readability-identifier-naming)
   int api_version;
   const char* name;
   const char* version;
@@ -29,8 +30,8 @@ struct granflow_plugin_descriptor {
 #define GRANFLOW_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER_FN)                                \
   namespace {                                                                                    \
   const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                               \
-    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, NAME, VERSION,        \
-                                              DESCRIPTION, &REGISTER_FN};                        \
+    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, (NAME), (VERSION),    \
+                                              (DESCRIPTION), &(REGISTER_FN)};                    \
     return &d;                                                                                   \
   }                                                                                              \
   }                                                                                              \

@@ -30,7 +30,7 @@ class Simulation {
  public:
   // Builds every component (their constructors may still reject values);
   // touches no file.
-  Simulation(const Scenario& scenario, ResolvedScenario resolved, RunOptions options = {});
+  Simulation(const Scenario& scenario, const ResolvedScenario& resolved, RunOptions options = {});
   ~Simulation();
 
   // Creates the output folder (refusing to clobber an earlier run unless

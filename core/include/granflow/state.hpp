@@ -117,7 +117,7 @@ struct GridSpec {
 
 class GridFields {
  public:
-  explicit GridFields(GridSpec spec) : spec_(spec) {}
+  explicit GridFields(const GridSpec& spec) : spec_(spec) {}
   const GridSpec& spec() const { return spec_; }
   // Adds (or returns the existing) field with `components` values per cell.
   int add(const std::string& name, int components = 1);

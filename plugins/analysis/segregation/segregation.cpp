@@ -195,6 +195,7 @@ class Segregation final : public Component {
     bottom_h_ = d.declare(instance_, "bed_bottom", "m", "bed bottom (quantile of particle bottoms, or the floor)");
     top_h_ = d.declare(instance_, "bed_top", "m", "bed top (high quantile of particle tops)");
     std::vector<double> centres;
+    centres.reserve(static_cast<std::size_t>(opt_.bins));
     for (int k = 0; k < opt_.bins; ++k) centres.push_back((k + 0.5) / opt_.bins);
     for (std::size_t s = 0; s < names_.size(); ++s)
       height_h_.push_back(d.declare(instance_, "mean_height_" + quantity_names_[s], "",

@@ -47,13 +47,13 @@ struct Law {
 };
 
 Law make_law(const LawInput& in) {
-  constexpr double pi2 = M_PI * M_PI;
+  constexpr double kPi2 = M_PI * M_PI;
   const double le = std::log(in.e), lb = std::log(in.b0);
   Law l;
   l.kn = in.kn;
-  l.kt = in.kt_given ? in.kt : (2.0 / 7.0) * in.kn * (pi2 + lb * lb) / (pi2 + le * le);
-  l.cn = 2.0 * std::sqrt(l.kn) * (-le) / std::sqrt(pi2 + le * le);
-  l.ct = 2.0 * std::sqrt(2.0 / 7.0 * l.kt) * (-lb) / std::sqrt(pi2 + lb * lb);
+  l.kt = in.kt_given ? in.kt : (2.0 / 7.0) * in.kn * (kPi2 + lb * lb) / (kPi2 + le * le);
+  l.cn = 2.0 * std::sqrt(l.kn) * (-le) / std::sqrt(kPi2 + le * le);
+  l.ct = 2.0 * std::sqrt(2.0 / 7.0 * l.kt) * (-lb) / std::sqrt(kPi2 + lb * lb);
   l.mu = in.mu;
   return l;
 }

@@ -235,7 +235,8 @@ class CompressibleGas final : public Component {
     // The grid must cover the box: side walls on the grid's sides, the
     // plates inside it over their whole travel.
     for (int d = 0; d < 2; ++d) {
-      const double lo = w[2 * d]->rest[d], hi = w[2 * d + 1]->rest[d], h = spec_.spacing[d];
+      const auto side = static_cast<std::size_t>(2 * d);
+      const double lo = w[side]->rest[d], hi = w[side + 1]->rest[d], h = spec_.spacing[d];
       if (std::fabs(lo - lo_[d]) > 1e-6 * h || std::fabs(hi - hi_[d]) > 1e-6 * h)
         throw params_.error(std::fabs(lo - lo_[d]) > 1e-6 * h ? "lo" : "hi",
                             std::string("the grid's ") + "xy"[d] + " range [" + number_text(lo_[d]) + ", " +
@@ -372,7 +373,9 @@ class CompressibleGas final : public Component {
       if (F.d != 2) {
         face_open_[f] = std::min(aL, aR);  // the same z range on both sides
       } else {
-        const double z = spec_.origin.z() + spec_.spacing.z() * static_cast<double>((static_cast<std::size_t>(F.R) / (static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]))));
+        // (the layer of the cell above the face: a whole-number division of its index)
+        const std::size_t layer = static_cast<std::size_t>(F.R) / (static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]));
+        const double z = spec_.origin.z() + spec_.spacing.z() * static_cast<double>(layer);
         if (z > floor->point.z() && z < lid->point.z()) face_open_[f] = 1;
         else wall_u_[f] = z <= floor->point.z() ? floor->velocity.z() : lid->velocity.z();
       }

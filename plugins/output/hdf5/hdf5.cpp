@@ -406,6 +406,7 @@ class Hdf5Writer final : public Component {
     Id space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
     Id a(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), "an attribute"), H5Aclose);
     std::vector<const char*> ptrs;
+    ptrs.reserve(values.size());
     for (const auto& v : values) ptrs.push_back(v.c_str());
     if (!ptrs.empty()) check(H5Awrite(a, type, ptrs.data()), "an attribute", 0);
   }
@@ -502,6 +503,7 @@ class Hdf5Writer final : public Component {
     Id species = group(file_id_, "species");
     std::vector<const char*> names;
     std::vector<std::string> keep = sp.names();
+    names.reserve(keep.size());
     for (const auto& n : keep) names.push_back(n.c_str());
     Id st = vlen_string_type();
     dataset(species, "names", st, st, names.data(), {keep.size()});
