@@ -87,6 +87,9 @@ std::int64_t CheckpointReader::integer(const std::string& key) const {
   if (v.size() != 1) throw error("'" + prefix_ + key + "' holds " + std::to_string(v.size()) + " values, expected 1");
   return v[0];
 }
+void CheckpointReader::require_set(const std::string& key, const std::string& why) const {
+  if (!flag(key)) throw error("'" + prefix_ + key + "' is not set, but " + why + " (a damaged checkpoint?)");
+}
 const std::string& CheckpointReader::text(const std::string& key) const {
   return get(key, CheckpointValue::Kind::text).text;
 }

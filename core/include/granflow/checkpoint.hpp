@@ -71,6 +71,9 @@ class CheckpointReader {
   double number(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;
   bool flag(const std::string& key) const { return integer(key) != 0; }
+  // A flag every checkpoint of the component has set (an insertion's
+  // "inserted": checkpoints are taken after setup inserts): an error if not.
+  void require_set(const std::string& key, const std::string& why) const;
   const std::string& text(const std::string& key) const;
   const std::vector<double>& numbers(const std::string& key) const;
   const std::vector<std::int64_t>& integers(const std::string& key) const;
