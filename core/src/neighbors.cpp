@@ -22,10 +22,35 @@ void NeighborList::request_relative(double fraction) {
 bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   const std::size_t n = p.size();
   if (x_at_build_.size() != n || builds_ == 0) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
   const Vec3* x = p.position();
   const Vec3* x0 = x_at_build_.data();
-  const int threads = blocks_wanted_, nb = n >= 4096 ? threads : 1;
+  const int threads = blocks_wanted_;
+  if (s_at_build_.size() == n) {
+    // Per-particle half-skins, relative to the mean displacement U. The sum
+    // runs in a fixed number of chunks, whatever the thread count.
+    constexpr int kChunks = 16;
+    std::array<Vec3, kChunks> sums;
+    parallel_blocks(kChunks, threads, [&](int b) {
+      const auto [lo, hi] = block_range(n, kChunks, b);
+      Vec3 sum = Vec3::Zero();
+      for (std::size_t i = lo; i < hi; ++i) sum += x[i] - x0[i];
+      sums[static_cast<std::size_t>(b)] = sum;
+    });
+    Vec3 u = Vec3::Zero();
+    for (const Vec3& v : sums) u += v;
+    u /= static_cast<double>(n);
+    const double* s = s_at_build_.data();
+    std::array<char, kChunks> moved{};
+    parallel_blocks(kChunks, threads, [&](int b) {
+      const auto [lo, hi] = block_range(n, kChunks, b);
+      bool m = false;
+      for (std::size_t i = lo; i < hi; ++i) m |= (x[i] - x0[i] - u).squaredNorm() > s[i] * s[i];
+      moved[static_cast<std::size_t>(b)] = m;
+    });
+    return std::find(moved.begin(), moved.end(), 1) != moved.end();
+  }
+  const double limit2 = 0.25 * skin_ * skin_;
+  const int nb = n >= 4096 ? threads : 1;
   std::vector<char> moved(static_cast<std::size_t>(nb), 0);
   parallel_blocks(nb, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, nb, b);
@@ -42,7 +67,7 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
 // count would exceed a few per particle. Cells are numbered z, then y, then x.
 struct NeighborList::Grid {
   Vec3 lo;
-  double cell = 1;
+  double cell = 1, rmax = 0;
   std::array<std::int64_t, 3> dims{1, 1, 1};
 
   Grid(const ParticleArrays& p, double skin) {
@@ -50,7 +75,6 @@ struct NeighborList::Grid {
     const Vec3* x = p.position();
     lo = n ? x[0] : Vec3::Zero();
     Vec3 hi = lo;
-    double rmax = 0;
     for (std::size_t i = 0; i < n; ++i) {
       lo = lo.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
@@ -120,6 +144,8 @@ bool NeighborList::prepare(const ParticleArrays& p) {
   ++builds_;
   if (n < 2) {
     x_at_build_.assign(p.position(), p.position() + n);
+    s_at_build_.clear();
+    fast_count_ = 0;
     cut_blocks(n);
     return false;
   }
@@ -156,6 +182,9 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid, c
   const double skin = skin_;
   x_at_build_.assign(x, x + n);
   const bool sorted = std::is_sorted(cell_of.begin(), cell_of.end());
+  choose_half_skins(p);
+  const bool any_fast = fast_count_ > 0;
+  const std::uint8_t* fast = fast_.data();
 
   const std::int64_t ncell = grid.count();
   cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
@@ -188,6 +217,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid, c
     std::array<std::pair<std::uint32_t, std::uint32_t>, 14> ranges;
     for (std::size_t a = lo; a < hi; ++a) {
       const std::uint32_t i = items[a];
+      if (any_fast && fast[i]) continue;  // its pairs come from its own, wider search
       const Vec3 xi = x[i];
       const double ri = r[i] + skin;
       // The item ranges to search: the rest of i's own cell, then the forward cells.
@@ -207,13 +237,23 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid, c
       const std::size_t first_found = found;
       // Branch-free: every candidate is written, the count advances only for
       // those within the cut-off (a branch here would be mispredicted often).
-      for (std::size_t k = 0; k < nr; ++k)
-        for (std::uint32_t e = ranges[k].first; e < ranges[k].second; ++e) {
-          const std::uint32_t j = sorted ? e : items[e];
-          const double cut = ri + r[j];
-          out[found] = j;
-          found += (xi - x[j]).squaredNorm() < cut * cut;
-        }
+      if (!any_fast) {
+        for (std::size_t k = 0; k < nr; ++k)
+          for (std::uint32_t e = ranges[k].first; e < ranges[k].second; ++e) {
+            const std::uint32_t j = sorted ? e : items[e];
+            const double cut = ri + r[j];
+            out[found] = j;
+            found += (xi - x[j]).squaredNorm() < cut * cut;
+          }
+      } else {  // the same, leaving pairs with a fast particle to that particle's search
+        for (std::size_t k = 0; k < nr; ++k)
+          for (std::uint32_t e = ranges[k].first; e < ranges[k].second; ++e) {
+            const std::uint32_t j = sorted ? e : items[e];
+            const double cut = ri + r[j];
+            out[found] = j;
+            found += static_cast<std::size_t>(((xi - x[j]).squaredNorm() < cut * cut) & (fast[j] == 0));
+          }
+      }
       if (lf.size() < found) lf.resize(ls.size());
       for (std::size_t k = first_found; k < found; ++k) {  // (i, j) with i < j
         lf[k] = std::min(i, out[k]);
@@ -242,7 +282,100 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid, c
       second_[k] = static_cast<std::uint32_t>(key[k] & 0xffffffffu);
     }
   }
+  if (any_fast) add_fast_pairs(p, grid, sorted);
   cut_blocks(n);
+}
+
+// s_i = clamp(|v_i - v_mean| dt n_target, skin/2, s_max), from the state at
+// the build alone (the mean summed in array order: deterministic).
+void NeighborList::choose_half_skins(const ParticleArrays& p) {
+  const std::size_t n = p.size();
+  fast_count_ = 0;
+  if (!adaptive_) {
+    s_at_build_.clear();
+    fast_.clear();
+    return;
+  }
+  const double smin = 0.5 * skin_, smax = kMaxHalfSkins * smin, scale = dt_ * kTargetSteps;
+  const Vec3* v = p.velocity();
+  Vec3 mean = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) mean += v[i];
+  if (n) mean /= static_cast<double>(n);
+  s_at_build_.resize(n);
+  fast_.resize(n);
+  fast_list_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = std::clamp((v[i] - mean).norm() * scale, smin, smax);
+    s_at_build_[i] = s;
+    fast_[i] = s > smin;
+    if (s > smin) fast_list_.push_back(static_cast<std::uint32_t>(i));
+  }
+  fast_count_ = fast_list_.size();
+}
+
+// The pairs of the fast particles: each searches every cell within its reach
+// r_f + r_max + 2 s_f. A pair of two fast particles belongs to the one with
+// the larger half-skin (the lower index on a tie), whose reach covers it. The
+// pairs (sorted) are merged into the list, which keeps its (i, j) order.
+void NeighborList::add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted) {
+  const Vec3* x = p.position();
+  const double* r = p.radius();
+  const double* s = s_at_build_.data();
+  const std::uint8_t* fast = fast_.data();
+  const std::uint32_t* items = cell_items_.data();
+  const std::uint32_t* start = cell_start_.data();
+  const int threads = blocks_wanted_, nb = fast_list_.size() >= 256 ? threads : 1;
+  std::vector<std::vector<std::uint64_t>> found(static_cast<std::size_t>(nb));
+  parallel_blocks(nb, threads, [&](int b) {
+    auto& out = found[static_cast<std::size_t>(b)];
+    const auto [lo, hi] = block_range(fast_list_.size(), nb, b);
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::uint32_t f = fast_list_[k];
+      const Vec3 xf = x[f];
+      const double reach = r[f] + grid.rmax + 2 * s[f];
+      std::array<std::int64_t, 3> c0{}, c1{};
+      for (int d = 0; d < 3; ++d) {
+        c0[static_cast<std::size_t>(d)] = grid.coord(xf - Vec3::Constant(reach), d);
+        c1[static_cast<std::size_t>(d)] = grid.coord(xf + Vec3::Constant(reach), d);
+      }
+      for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
+        for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
+          for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) {
+            const auto q = static_cast<std::size_t>(grid.index(cx, cy, cz));
+            for (std::uint32_t e = start[q]; e < start[q + 1]; ++e) {
+              const std::uint32_t j = sorted ? e : items[e];
+              if (j == f) continue;
+              if (fast[j] && !(s[f] > s[j] || (s[f] == s[j] && f < j))) continue;  // j's search lists it
+              const double cut = r[f] + r[j] + s[f] + s[j];
+              if ((xf - x[j]).squaredNorm() < cut * cut)
+                out.push_back((std::uint64_t{std::min(f, j)} << 32) | std::max(f, j));
+            }
+          }
+    }
+  });
+  std::vector<std::uint64_t> key;
+  for (const auto& v : found) key.insert(key.end(), v.begin(), v.end());
+  std::sort(key.begin(), key.end());
+  if (key.empty()) return;
+  // Merge: both sequences are in (i, j) order and share no pair.
+  const std::size_t np = first_.size(), total = np + key.size();
+  std::vector<std::uint32_t> a(total), c(total);
+  std::size_t i = 0, k = 0;
+  for (std::size_t o = 0; o < total; ++o) {
+    const bool take_slow = k == key.size() ||
+                           (i < np && ((std::uint64_t{first_[i]} << 32) | second_[i]) < key[k]);
+    if (take_slow) {
+      a[o] = first_[i];
+      c[o] = second_[i];
+      ++i;
+    } else {
+      a[o] = static_cast<std::uint32_t>(key[k] >> 32);
+      c[o] = static_cast<std::uint32_t>(key[k] & 0xffffffffu);
+      ++k;
+    }
+  }
+  first_.swap(a);
+  second_.swap(c);
 }
 
 // Blocks of about equal pair counts, cut where the first particle changes.
@@ -272,7 +405,7 @@ void NeighborList::cut_blocks(std::size_t n) {
 
 void NeighborList::restore(double skin, double fraction, std::int64_t builds, std::vector<std::uint32_t> first,
                            std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build,
-                           std::size_t particles) {
+                           std::size_t particles, std::vector<double> half_skins) {
   if (first.size() != second.size()) throw std::logic_error("neighbour restore: pair arrays of different lengths");
   skin_ = skin;
   fraction_ = fraction;
@@ -280,6 +413,11 @@ void NeighborList::restore(double skin, double fraction, std::int64_t builds, st
   first_ = std::move(first);
   second_ = std::move(second);
   x_at_build_ = std::move(positions_at_build);
+  if (!half_skins.empty() && half_skins.size() != x_at_build_.size())
+    throw std::logic_error("neighbour restore: half-skins and positions of different lengths");
+  s_at_build_ = std::move(half_skins);
+  fast_count_ = 0;
+  for (double v : s_at_build_) fast_count_ += v > 0.5 * skin_;
   cut_blocks(particles);  // the blocks follow from the pairs and the thread count, as after a build
 }
 

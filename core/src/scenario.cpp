@@ -165,6 +165,11 @@ const ParamSchema& simulation_schema() {
         "how many of the latest checkpoints to keep; older ones are removed once a newer one is on disk");
     cp.boolean("at_end").default_bool(true).describe("also write one at the end of the run, before `finish`");
     p.block("checkpoint", cp).describe("checkpoints for restarts (default: none)");
+    p.enumeration("neighbor_skin", {"adaptive", "fixed"}).default_string("adaptive").describe(
+        "neighbour-list skin: `fixed` lists every pair within r_i + r_j + skin (the contact law's `skin`) and rebuilds "
+        "when a particle has moved skin/2; `adaptive` gives each particle its own half-skin at a build, from skin/2 "
+        "for slow particles up to 3 skins for fast ones (a granular gas over a bed), and rebuilds when a particle has "
+        "moved its own, relative to the particles' mean displacement; both are exact (docs/performance.md)");
     p.boolean("sort_particles").default_bool(true).describe(
         "reorder particles by cell at each neighbour rebuild, for speed; array order changes, ids do not");
     return p;
@@ -296,6 +301,7 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   st.step_fraction = sim.number("step_fraction");
   st.allow_large_time_step = sim.flag("allow_large_time_step");
   st.sort_particles = sim.flag("sort_particles");
+  st.adaptive_skin = sim.string("neighbor_skin") == "adaptive";
   st.threads = static_cast<int>(sim.integer("threads"));
   if (const Parameters& s = sim.block("settle"); s.number("max_time") > 0) {
     st.settle.enabled = true;

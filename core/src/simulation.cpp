@@ -33,6 +33,7 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
   if (options_.threads >= 0) settings_.threads = options_.threads;
   if (settings_.threads == 0) settings_.threads = hardware_threads();
   state_.neighbors.set_blocks(settings_.threads);
+  state_.neighbors.set_adaptive(settings_.adaptive_skin, settings_.time_step);
   RunInfo& info = settings_.run_info;  // before the components are built: their constructors see it
   info.scenario_file = fs::absolute(scenario.file).lexically_normal().string();
   info.scenario_text = scenario_text_;
@@ -319,6 +320,7 @@ void Simulation::step_once(bool settling) {
   }
   clear_forces();
   update_neighbors();
+  pair_steps_ += static_cast<double>(state_.neighbors.size());
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
@@ -368,6 +370,8 @@ fs::path Simulation::run() {
   const std::int64_t first_step = step_;
   last_checkpoint_wall_ = std::chrono::steady_clock::now();
   const auto loop_start = std::chrono::steady_clock::now();
+  const std::int64_t builds_before_loop = state_.neighbors.builds();
+  pair_steps_ = 0;
   progress.begin(state_.particles.size(), first_step);  // (a restart's rate counts from its checkpoint)
   while (step_ < settings_.steps) {
     step_once();
@@ -380,13 +384,16 @@ fs::path Simulation::run() {
   scheduler_.run_stage(Stage::finish, ctx, step_);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-  char perf[256];
+  const auto loop_steps = static_cast<double>(settings_.steps - first_step);
+  char perf[384];
   std::snprintf(perf, sizeof perf,
                 "performance: %zu particles x %lld steps in %.3f s (step loop) = %.4g particle-steps/s on %d thread%s; "
-                "%lld neighbour-list builds\n",
+                "%lld neighbour-list builds (%lld in the step loop, %s skin; %.4g candidate pairs a step)\n",
                 state_.particles.size(), static_cast<long long>(settings_.steps - first_step), loop,
                 loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps - first_step) / loop : 0.0,
-                settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()));
+                settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()),
+                static_cast<long long>(state_.neighbors.builds() - builds_before_loop),
+                state_.neighbors.adaptive() ? "adaptive" : "fixed", loop_steps > 0 ? pair_steps_ / loop_steps : 0.0);
   std::ofstream f(settings_.output_file("timing.txt"));
   scheduler_.write_timing_table(f, wall);
   f << "\n" << settle_summary_ << perf;

@@ -140,6 +140,7 @@ CheckpointData Simulation::capture() {
   w.put("neighbors/skin", nl.skin());
   w.put("neighbors/skin_fraction", nl.skin_fraction());
   w.put("neighbors/builds", nl.builds());
+  w.put("neighbors/half_skins", nl.half_skins());  // empty: skin/2 for all
 
   const ContactHistory& h = state_.contact_history;
   w.put("contact_history/width", h.width());
@@ -404,7 +405,9 @@ void Simulation::restore(const fs::path& file) {
     for (std::size_t k = 0; k < first.size(); ++k)
       if (first[k] >= n || k >= second.size() || second[k] >= n) throw core.error("a neighbour pair names no particle");
     state_.neighbors.restore(core.number("neighbors/skin"), core.number("neighbors/skin_fraction"),
-                             core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x), n);
+                             core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x), n,
+                             core.has("neighbors/half_skins") ? core.numbers("neighbors/half_skins")
+                                                              : std::vector<double>{});
   }
   {
     auto first = core.indices("contact_history/first"), second = core.indices("contact_history/second");

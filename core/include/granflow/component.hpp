@@ -27,6 +27,8 @@ struct RunSettings {
   // Reorder particles by cell at each neighbour rebuild (memory locality).
   // Array positions then change; a particle keeps its id.
   bool sort_particles = true;
+  // Per-particle neighbour skins (NeighborList::set_adaptive).
+  bool adaptive_skin = true;
   // Threads for the particle loops (granflow/parallel.hpp); 0 in a scene
   // means all cores and is resolved to the count before components are built.
   int threads = 1;

@@ -9,6 +9,19 @@
 // (deterministic). The core keeps the contact history aligned with it: slot k
 // of the history belongs to pair k.
 //
+// Adaptive skin (set_adaptive): each particle gets its own half-skin s_i at a
+// build, the pair cut-off is r_i + r_j + s_i + s_j, and the list is rebuilt
+// when some particle has moved more than its s_i relative to the particles'
+// mean displacement U since the build: |(x_i - x_i0) - U| > s_i. Exact for
+// any U common to all particles: a pair not listed was r_i + r_j + s_i + s_j
+// apart, and the shift by U changes no distance, so they do not touch. U
+// takes out the bed's rigid motion (a shaken bed moves with its floor at up
+// to A w). s_i = clamp(|v_i - v_mean| dt n_target, skin/2, s_max): slow
+// particles keep the user's skin and the list they had; the few fast ones
+// (a granular gas over the bed) get a skin that lasts about n_target steps.
+// The cells stay sized for the slow; a fast particle searches the cells within
+// its reach, and the others' half-stencil search leaves its pairs to it.
+//
 // Threads: the list is cut into blocks (one per thread) at particle
 // boundaries. Block b owns the particles [particle_begin, particle_end) and the
 // pairs whose first particle it owns; a pair whose second particle lies beyond
@@ -39,11 +52,21 @@ class NeighborList {
   bool enabled() const { return skin_ > 0 || fraction_ > 0; }
   double skin() const { return skin_; }
   // The number of blocks (= threads) the list is cut into at each build.
+  // Per-particle skins chosen from the speeds (see above); dt is the time step.
+  void set_adaptive(bool on, double dt) {
+    adaptive_ = on && dt > 0;
+    dt_ = dt;
+  }
+  bool adaptive() const { return adaptive_; }
+  // The steps a fast particle's skin should last, and the largest half-skin
+  // in units of the minimum (skin/2).
+  static constexpr double kTargetSteps = 30, kMaxHalfSkins = 6;
   void set_blocks(int blocks) { blocks_wanted_ = blocks < 1 ? 1 : blocks; }
   int threads() const { return blocks_wanted_; }
 
-  // True when some particle has moved more than skin/2 since the last build
-  // (or the particle count changed, or there has been no build).
+  // True when some particle has moved more than skin/2 (adaptive: its s_i,
+  // relative to the mean displacement) since the last build (or the particle
+  // count changed, or there has been no build).
   bool needs_rebuild(const ParticleArrays& p) const;
   // A stable order of the particles by cell (z, then y, then x), for
   // reordering them so that neighbours are close in memory.
@@ -60,6 +83,8 @@ class NeighborList {
   const std::uint32_t* second() const { return second_.data(); }
   const std::vector<Block>& blocks() const { return blocks_; }
   std::int64_t builds() const { return builds_; }
+  // The particles that had a half-skin above skin/2 at the last build.
+  std::size_t fast_at_build() const { return fast_count_; }
 
  public:
   // Checkpoints: the pairs and everything that decides when the next rebuild
@@ -67,16 +92,26 @@ class NeighborList {
   // their restore, which also cuts the blocks again for `particles` particles.
   const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
   double skin_fraction() const { return fraction_; }
+  // The half-skins s_i of the last build; empty when it used skin/2 for all.
+  const std::vector<double>& half_skins() const { return s_at_build_; }
   void restore(double skin, double fraction, std::int64_t builds, std::vector<std::uint32_t> first,
-               std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build, std::size_t particles);
+               std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build, std::size_t particles,
+               std::vector<double> half_skins = {});
 
  private:
   struct Grid;
   bool prepare(const ParticleArrays& p);
   void build_with_cells(const ParticleArrays& p, const Grid& grid, const std::vector<std::uint32_t>& cell_of);
+  void choose_half_skins(const ParticleArrays& p);
+  void add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted);
   void cut_blocks(std::size_t n);
 
-  double skin_ = 0, fraction_ = 0;
+  double skin_ = 0, fraction_ = 0, dt_ = 0;
+  bool adaptive_ = false;
+  std::vector<double> s_at_build_;       // per particle (adaptive); empty: skin/2 for all
+  std::vector<std::uint8_t> fast_;       // s_i > skin/2 at the last build
+  std::vector<std::uint32_t> fast_list_;
+  std::size_t fast_count_ = 0;
   int blocks_wanted_ = 1;
   std::vector<std::uint32_t> first_, second_;
   std::vector<Block> blocks_;

@@ -93,6 +93,7 @@ class Simulation {
   bool set_up_ = false;
   bool continuing_run_ = false;  // restore() for run(): the folder must be a run's
   std::string settle_summary_;
+  double pair_steps_ = 0;  // the neighbour list's length summed over the steps of the run (not settling)
   bool positions_lead_ = false;  // a split integrator drifts before the forces
   // Checkpoints written by this run (oldest first) and when the last was.
   std::vector<std::filesystem::path> checkpoints_;
