@@ -177,6 +177,14 @@ TEST_P(Restart, KilledWhileWritingACheckpointThenRestartedIsBitIdentical) {
   std::size_t touching = 0;
   for (auto f : end_a.at("contact_history/in_contact").u8) touching += f;
   EXPECT_GT(touching, 20u) << "the test should have many contacts";
+  // The adaptive skin (the default) with some fast particles: their
+  // half-skins decide the next rebuild and are restored with the rest.
+  std::size_t fast = 0;
+  for (const auto* c : {&at600, &end_a}) {
+    ASSERT_EQ(c->at("neighbors/half_skins").f64.size(), 180u);
+    for (double s : c->at("neighbors/half_skins").f64) fast += s > 5e-6;
+  }
+  EXPECT_GT(fast, 0u) << "the test should have particles with a skin above the minimum";
   for (const auto& [key, v] : end_a) {
     if (key == "provenance/start_time") continue;
     ASSERT_TRUE(end_b.count(key)) << key;
