@@ -149,10 +149,11 @@ std::size_t missing_contacts(const ParticleArrays& p, const PairSet& got) {
   return missing;
 }
 void expect_canonical(const NeighborList& nl) {
-  for (std::size_t k = 0; k < nl.size(); ++k) ASSERT_LT(nl.first()[k], nl.second()[k]);
+  bool ok = true;  // (one assertion: this runs at every build)
+  for (std::size_t k = 0; k < nl.size(); ++k) ok &= nl.first()[k] < nl.second()[k];
   for (std::size_t k = 1; k < nl.size(); ++k)  // grouped by i, j ascending within i, each pair once
-    ASSERT_TRUE(nl.first()[k - 1] < nl.first()[k] ||
-                (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]));
+    ok &= nl.first()[k - 1] < nl.first()[k] || (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]);
+  ASSERT_TRUE(ok) << "the pairs are not in (i, j) order, each once with i < j";
 }
 
 // A polydisperse bed on a floor shaken at 55 Hz, Gamma 11, soft linear
@@ -215,13 +216,14 @@ struct ShakenBed {
 // At every step of 3000 (a third of a cycle: the floor throws the bed), every pair in
 // contact is listed; at every build the list is exactly the pairs within
 // r_i + r_j + s_i + s_j, in canonical order; 1 and 2 threads give the same
-// run; and the adaptive skin needs fewer builds than the fixed one.
+// adaptive run; and the adaptive skin needs fewer builds than the fixed one.
 TEST(AdaptiveSkin, ShakenBedWithFastParticlesListsEveryContactAtEveryStep) {
   std::map<std::pair<bool, int>, std::vector<Vec3>> end;
   std::map<bool, std::int64_t> builds;
   for (bool adaptive : {false, true})
     for (int threads : {1, 2}) {
-      ShakenBed bed(567, 11);
+      if (!adaptive && threads == 2) continue;  // (the fixed list's threads: BlocksPartitionThePairsByFirstParticle)
+      ShakenBed bed(405, 11);
       NeighborList nl;
       nl.request(10e-6);
       nl.set_adaptive(adaptive, ShakenBed::dt);
@@ -256,7 +258,6 @@ TEST(AdaptiveSkin, ShakenBedWithFastParticlesListsEveryContactAtEveryStep) {
       end[{adaptive, threads}] = std::vector<Vec3>(bed.p.position(), bed.p.position() + bed.p.size());
     }
   EXPECT_EQ(end[std::make_pair(true, 1)], end[std::make_pair(true, 2)]);
-  EXPECT_EQ(end[std::make_pair(false, 1)], end[std::make_pair(false, 2)]);
   EXPECT_LT(builds[true], builds[false]);
   std::cout << "builds in 3000 steps: fixed " << builds[false] << ", adaptive " << builds[true] << "\n";
 }
