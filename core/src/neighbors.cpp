@@ -29,8 +29,9 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
     // Per-particle half-skins, relative to the mean displacement U. The sum
     // runs in a fixed number of chunks, whatever the thread count.
     constexpr int kChunks = 16;
+    const int t = n >= 4096 ? threads : 1;  // (no fork for a few particles)
     std::array<Vec3, kChunks> sums;
-    parallel_blocks(kChunks, threads, [&](int b) {
+    parallel_blocks(kChunks, t, [&](int b) {
       const auto [lo, hi] = block_range(n, kChunks, b);
       Vec3 sum = Vec3::Zero();
       for (std::size_t i = lo; i < hi; ++i) sum += x[i] - x0[i];
@@ -41,7 +42,7 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
     u /= static_cast<double>(n);
     const double* s = s_at_build_.data();
     std::array<char, kChunks> moved{};
-    parallel_blocks(kChunks, threads, [&](int b) {
+    parallel_blocks(kChunks, t, [&](int b) {
       const auto [lo, hi] = block_range(n, kChunks, b);
       bool m = false;
       for (std::size_t i = lo; i < hi; ++i) m |= (x[i] - x0[i] - u).squaredNorm() > s[i] * s[i];
