@@ -7,6 +7,7 @@
 // and evaluates nothing again, so the next step computes exactly what the
 // uninterrupted run computed.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -341,6 +342,16 @@ void Simulation::restore(const fs::path& file) {
   doubles("particles/mass_collision", P.mass_collision());
   doubles("particles/mass_gas", P.mass_gas());
   doubles("particles/inertia", P.inertia());
+  // What the steps divide by and cast to cells must be numbers a run makes.
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto size = [](double v) { return v >= 0 && std::isfinite(v); };
+    if (!P.position()[i].allFinite() || !P.velocity()[i].allFinite() || !P.angular_velocity()[i].allFinite() ||
+        !P.force()[i].allFinite() || !P.torque()[i].allFinite())
+      throw core.error("particle " + std::to_string(i) + "'s position, velocities, force or torque are not finite");
+    if (!(P.radius()[i] > 0) || !size(P.radius()[i]) || !size(P.mass_gravity()[i]) || !size(P.mass_collision()[i]) ||
+        !size(P.mass_gas()[i]) || !size(P.inertia()[i]))
+      throw core.error("particle " + std::to_string(i) + "'s radius, masses or inertia are not sizes (finite, >= 0)");
+  }
   {
     const auto& s = core.integers("particles/species");
     if (s.size() != n) throw core.error("'particles/species' has the wrong length");
@@ -357,6 +368,14 @@ void Simulation::restore(const fs::path& file) {
     const auto &wp = core.numbers("walls/point"), &wn = core.numbers("walls/normal"), &wv = core.numbers("walls/velocity");
     if (wp.size() != 3 * names.size() || wn.size() != wp.size() || wv.size() != wp.size())
       throw core.error("the walls' arrays have the wrong length");
+    // The boundaries made the walls at setup and move them by index.
+    {
+      std::vector<std::string> made;
+      for (const auto& wall : state_.walls) made.push_back(wall.name);
+      if (names != made)
+        throw core.error("the checkpoint's walls (" + one_line(core.text("walls/names")) + ") are not this scene's (" +
+                         one_line(joined(made)) + ")");
+    }
     std::vector<Wall> set_up = std::move(state_.walls);  // (their rest places and travel, from setup)
     state_.walls.assign(names.size(), Wall{});
     for (std::size_t k = 0; k < names.size(); ++k) {
@@ -370,6 +389,11 @@ void Simulation::restore(const fs::path& file) {
     state_.wall_history = core.numbers("walls/history");
     state_.wall_history_width = static_cast<int>(core.integer("walls/history_width"));
     const auto& bits = core.integers("walls/contacts");
+    // (a bit per wall a particle touches: the contact loops index the history by it)
+    const std::uint64_t all = names.size() >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << names.size()) - 1;
+    for (const std::int64_t b : bits)
+      if ((static_cast<std::uint64_t>(b) & ~all) != 0)
+        throw core.error("a particle's wall contacts name walls this scene does not have");
     state_.wall_contacts.resize(bits.size());
     if (!bits.empty())  // (found by tests/fuzz/checkpoint_dataset_fuzzer: an empty array, null pointers)
       std::memcpy(state_.wall_contacts.data(), bits.data(), bits.size() * sizeof(std::int64_t));
@@ -405,6 +429,7 @@ void Simulation::restore(const fs::path& file) {
     std::vector<Vec3> x(xb.size() / 3);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = Vec3(xb[3 * i], xb[3 * i + 1], xb[3 * i + 2]);
     auto first = core.indices("neighbors/first"), second = core.indices("neighbors/second");
+    if (first.size() != second.size()) throw core.error("the neighbour list's pair arrays differ in length");
     for (std::size_t k = 0; k < first.size(); ++k)
       if (first[k] >= n || k >= second.size() || second[k] >= n) throw core.error("a neighbour pair names no particle");
     state_.neighbors.restore(core.number("neighbors/skin"), core.number("neighbors/skin_fraction"),
@@ -418,6 +443,12 @@ void Simulation::restore(const fs::path& file) {
     if (second.size() != first.size() || flags.size() != first.size() ||
         values.size() != first.size() * static_cast<std::size_t>(std::max<std::int64_t>(width, 0)) || width < 0)
       throw core.error("the contact history's arrays have inconsistent lengths");
+    // The contact laws write the width they set up; the carry indexes by particle.
+    if (width != state_.contact_history.width())
+      throw core.error("the contact history holds " + std::to_string(width) + " values per contact, this scene's "
+                       "contact laws " + std::to_string(state_.contact_history.width()));
+    for (std::size_t k = 0; k < first.size(); ++k)
+      if (first[k] >= n || second[k] >= n) throw core.error("a contact history pair names no particle");
     state_.contact_history.restore(static_cast<int>(width), std::move(first), std::move(second), std::move(values),
                                    std::move(flags));
   }
@@ -428,8 +459,11 @@ void Simulation::restore(const fs::path& file) {
     auto& d = state_.diagnostics;
     if (names.size() != d.size() || t.size() != d.size() || v.size() != d.size() || c.size() != d.size())
       throw core.error("the checkpoint's diagnostics are not the ones this scene publishes");
+    // (a count is how often the series was published: one more must fit)
+    const auto counted = [](std::int64_t count) { return count >= 0 && count < (std::int64_t{1} << 62); };
     for (std::size_t k = 0; k < d.size(); ++k) {
       if (d.series()[k].name() != names[k]) throw core.error("diagnostic '" + names[k] + "' is not this scene's");
+      if (!counted(c[k])) throw core.error("diagnostic '" + names[k] + "' has a count of " + std::to_string(c[k]));
       d.restore(k, t[k], v[k], c[k]);
     }
     const auto vnames = lines(core.text("diagnostics/vector_names"));
@@ -444,6 +478,8 @@ void Simulation::restore(const fs::path& file) {
       const auto len = static_cast<std::size_t>(vlen[k]);
       if (s.name() != vnames[k] || len != s.values.size() || at + len > vv.size())
         throw core.error("vector diagnostic '" + vnames[k] + "' is not this scene's (name or length)");
+      if (!counted(vc[k]))
+        throw core.error("vector diagnostic '" + vnames[k] + "' has a count of " + std::to_string(vc[k]));
       d.restore_vector(k, vt[k], std::vector<double>(vv.begin() + static_cast<std::ptrdiff_t>(at),
                                                      vv.begin() + static_cast<std::ptrdiff_t>(at + len)), vc[k]);
       at += len;

@@ -449,3 +449,72 @@ TEST(CheckpointComponents, ValuesNoRunWritesAreRefusedNamingTheCheckpoint) {
             std::string::npos)
       << e;
 }
+
+namespace {
+
+// Rewrites a numeric dataset of a checkpoint through `edit` (its values as
+// doubles or int64, whichever it holds; a size change included).
+template <class T, class Edit>
+void edit(const fs::path& file, const char* key, hid_t file_type, hid_t mem_type, Edit change) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t ds = H5Dopen2(f, key, H5P_DEFAULT);
+  ASSERT_GE(ds, 0) << key;
+  hid_t space = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<T> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
+  if (!v.empty()) H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(ds);
+  change(v);
+  H5Ldelete(f, key, H5P_DEFAULT);
+  dims[0] = v.size() / (rank == 2 ? dims[1] : 1);
+  space = H5Screate_simple(rank, dims, nullptr);
+  ds = H5Dcreate2(f, key, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (!v.empty()) H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Fclose(f);
+}
+
+}  // namespace
+
+// What a restart puts back and the next steps index by, divide by or count
+// on (found by tests/fuzz/checkpoint_dataset_fuzzer): refused with the
+// checkpoint's name before anything runs, instead of a heap overflow (wall
+// contact bits past the walls, walls other than the box made), a
+// std::logic_error (neighbour pairs of two lengths), a signed overflow (a
+// diagnostic's count), or NaN cast to a cell.
+TEST(RestartRefuses, CheckpointValuesTheStepsCannotTake) {
+  TempDir d;
+  const fs::path good = run_with_checkpoint(d);
+  const fs::path file = d.path() / "a" / "damaged.h5";
+  auto refused = [&](auto damage) {
+    fs::copy_file(good, file, fs::copy_options::overwrite_existing);
+    damage();
+    return restart_error(d, file);
+  };
+  std::string e = refused([&] {
+    edit<std::int64_t>(file, "walls/contacts", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                       [](auto& v) { v[0] |= std::int64_t{1} << 40; });
+  });
+  EXPECT_NE(e.find("damaged.h5: a particle's wall contacts name walls this scene does not have"), std::string::npos)
+      << e;
+  e = refused([&] {
+    edit<std::uint32_t>(file, "neighbors/second", H5T_STD_U32LE, H5T_NATIVE_UINT32, [](auto& v) { v.push_back(0); });
+  });
+  EXPECT_NE(e.find("the neighbour list's pair arrays differ in length"), std::string::npos) << e;
+  e = refused([&] { set_integer(file, "contact_history/width", 1); });
+  EXPECT_NE(e.find("the contact history holds 1 values per contact, this scene's contact laws 3"), std::string::npos)
+      << e;
+  e = refused([&] {
+    edit<std::int64_t>(file, "diagnostics/count", H5T_STD_I64LE, H5T_NATIVE_INT64, [](auto& v) { v[0] = INT64_MAX; });
+  });
+  EXPECT_NE(e.find("has a count of 9223372036854775807"), std::string::npos) << e;
+  e = refused([&] {
+    edit<double>(file, "particles/position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                 [](auto& v) { v[0] = std::numeric_limits<double>::quiet_NaN(); });
+  });
+  EXPECT_NE(e.find("particle 0's position, velocities, force or torque are not finite"), std::string::npos) << e;
+}
