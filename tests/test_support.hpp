@@ -93,8 +93,10 @@ inline CliResult run_cli(const std::string& args, const fs::path& cwd = {}, cons
   cmd += std::string("'") + GRANFLOW_EXE + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   int raw = std::system(cmd.c_str());
   CliResult r;
-  if (WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
-  else if (WIFSIGNALED(raw)) r.status = 128 + WTERMSIG(raw);
+  if (WIFEXITED(raw))
+    r.status = WEXITSTATUS(raw);
+  else if (WIFSIGNALED(raw))
+    r.status = 128 + WTERMSIG(raw);
   r.out = read_file(out);
   r.err = read_file(err);
   return r;

@@ -85,7 +85,8 @@ std::string reference(Registry& reg) {
          "docs/scenario-reference.md`).\n\n"
          "Values may be plain SI numbers or carry a unit: `55 um`, `130 Hz`, `1 bar`, `2.5e-5 s`, `9.81 m/s^2`.\n"
          "Units: m g s K Hz N Pa J W bar atm min h rad deg % L, prefixes p n u m c k M G, products with a space or\n"
-         "`*`, quotients with `/`, powers with `^` (`kg/m^3`, `m s^-2`). A 3-vector is `[x, y, z]`, each entry may carry a unit.\n\n"
+         "`*`, quotients with `/`, powers with `^` (`kg/m^3`, `m s^-2`). A 3-vector is `[x, y, z]`, each entry may "
+         "carry a unit.\n\n"
          "## Sections\n\n"
          "A scenario is a map of these sections, plus `extends: FILE` (one base scene this one modifies) and\n"
          "`include: [FILES]` (fragments merged in). Maps merge key by key, the including file wins; lists and\n"
@@ -160,10 +161,22 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
 int cmd_describe(const std::vector<std::string>& args) {
   if (args.size() != 1) throw Usage("describe needs one NAME");
   const std::string& name = args[0];
-  if (name == "simulation") { std::cout << simulation_schema().doc() << "\n" << schema_text(simulation_schema()); return 0; }
-  if (name == "species") { std::cout << species_schema().doc() << "\n" << schema_text(species_schema()); return 0; }
-  if (name == "plugins") { std::cout << plugins_schema().doc() << "\n" << schema_text(plugins_schema()); return 0; }
-  if (name == "components") { std::cout << component_common_schema().doc() << "\n" << schema_text(component_common_schema()); return 0; }
+  if (name == "simulation") {
+    std::cout << simulation_schema().doc() << "\n" << schema_text(simulation_schema());
+    return 0;
+  }
+  if (name == "species") {
+    std::cout << species_schema().doc() << "\n" << schema_text(species_schema());
+    return 0;
+  }
+  if (name == "plugins") {
+    std::cout << plugins_schema().doc() << "\n" << schema_text(plugins_schema());
+    return 0;
+  }
+  if (name == "components") {
+    std::cout << component_common_schema().doc() << "\n" << schema_text(component_common_schema());
+    return 0;
+  }
   Registry reg;
   PluginLoader loader(reg);
   add_user_dirs(loader);
@@ -172,7 +185,8 @@ int cmd_describe(const std::vector<std::string>& args) {
   if (!c) {
     std::string hint = did_you_mean(name, reg.names());
     throw InputError({}, "no component or section named '" + name + "'" + (hint.empty() ? "" : "; " + hint) +
-                             " (components: " + join(reg.names()) + "; sections: simulation, species, plugins, components)");
+                             " (components: " + join(reg.names()) +
+                             "; sections: simulation, species, plugins, components)");
   }
   std::cout << c->name << " (" << c->family << ", plugin " << c->plugin << ")\n  " << c->doc << "\n";
   if (!c->schema.doc().empty()) std::cout << "  " << c->schema.doc() << "\n";
@@ -246,14 +260,15 @@ int main(int argc, char** argv) {
     if (cmd == "plugins") return cmd_plugins(rest);
     if (cmd == "reference") return cmd_reference(rest);
     if (cmd == "version" || cmd == "--version") {
-      std::cout << "granflow " << version_string() << " (build " << build_id() << ", plugin API "
-                << kPluginApiVersion << ")\n";
+      std::cout << "granflow " << version_string() << " (build " << build_id() << ", plugin API " << kPluginApiVersion
+                << ")\n";
       return 0;
     }
     std::string hint = did_you_mean(cmd, {"run", "validate", "describe", "plugins", "reference", "version"});
     throw Usage("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; " + hint));
   } catch (const Usage& e) {
-    std::cerr << "granflow: " << e.what() << "\n" << kUsage << "  " << PluginLoader::builtin_plugin_dir().string() << "\n";
+    std::cerr << "granflow: " << e.what() << "\n"
+              << kUsage << "  " << PluginLoader::builtin_plugin_dir().string() << "\n";
     return 2;
   } catch (const InputError& e) {
     std::cerr << "granflow: error: " << e.what() << "\n";

@@ -59,11 +59,16 @@ void CheckpointWriter::put(const std::string& key, std::vector<std::uint8_t> v) 
 namespace {
 const char* kind_name(CheckpointValue::Kind k) {
   switch (k) {
-    case CheckpointValue::Kind::f64: return "float64 values";
-    case CheckpointValue::Kind::i64: return "int64 values";
-    case CheckpointValue::Kind::u32: return "uint32 values";
-    case CheckpointValue::Kind::u8: return "uint8 values";
-    case CheckpointValue::Kind::text: return "a string";
+    case CheckpointValue::Kind::f64:
+      return "float64 values";
+    case CheckpointValue::Kind::i64:
+      return "int64 values";
+    case CheckpointValue::Kind::u32:
+      return "uint32 values";
+    case CheckpointValue::Kind::u8:
+      return "uint8 values";
+    case CheckpointValue::Kind::text:
+      return "a string";
   }
   return "?";
 }
@@ -218,11 +223,20 @@ void write_checkpoint_file(const std::string& path, const CheckpointData& data) 
       std::size_t n = 0;
       hid_t ftype = 0, mtype = 0;
       switch (v.kind) {
-        case K::f64: buf = v.f64.data(), n = v.f64.size(), ftype = H5T_IEEE_F64LE, mtype = H5T_NATIVE_DOUBLE; break;
-        case K::i64: buf = v.i64.data(), n = v.i64.size(), ftype = H5T_STD_I64LE, mtype = H5T_NATIVE_INT64; break;
-        case K::u32: buf = v.u32.data(), n = v.u32.size(), ftype = H5T_STD_U32LE, mtype = H5T_NATIVE_UINT32; break;
-        case K::u8: buf = v.u8.data(), n = v.u8.size(), ftype = H5T_STD_U8LE, mtype = H5T_NATIVE_UINT8; break;
-        case K::text: break;
+        case K::f64:
+          buf = v.f64.data(), n = v.f64.size(), ftype = H5T_IEEE_F64LE, mtype = H5T_NATIVE_DOUBLE;
+          break;
+        case K::i64:
+          buf = v.i64.data(), n = v.i64.size(), ftype = H5T_STD_I64LE, mtype = H5T_NATIVE_INT64;
+          break;
+        case K::u32:
+          buf = v.u32.data(), n = v.u32.size(), ftype = H5T_STD_U32LE, mtype = H5T_NATIVE_UINT32;
+          break;
+        case K::u8:
+          buf = v.u8.data(), n = v.u8.size(), ftype = H5T_STD_U8LE, mtype = H5T_NATIVE_UINT8;
+          break;
+        case K::text:
+          break;
       }
       const std::size_t cols = v.columns > 1 ? v.columns : 1;
       if (n % cols != 0) throw std::logic_error("checkpoint value '" + key + "' is not a whole number of rows");
@@ -240,7 +254,8 @@ void write_checkpoint_file(const std::string& path, const CheckpointData& data) 
   } catch (const RunError& e) {
     fail(e.what());
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail(std::string("cannot rename the temporary file: ") + std::strerror(errno));
+  if (::rename(tmp.c_str(), path.c_str()) != 0)
+    fail(std::string("cannot rename the temporary file: ") + std::strerror(errno));
   // The rename reaches the disk with the folder's own sync.
   const fs::path dir = fs::path(path).parent_path();
   sync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
@@ -257,20 +272,31 @@ std::string type_text(hid_t type) {
   const std::string bits = std::to_string(8 * H5Tget_size(type));
   const bool big = H5Tget_order(type) == H5T_ORDER_BE;
   switch (cls) {
-    case H5T_FLOAT: return "float" + bits + (big ? " (big-endian)" : "") + " values";
+    case H5T_FLOAT:
+      return "float" + bits + (big ? " (big-endian)" : "") + " values";
     case H5T_INTEGER:
       return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + bits + (big ? " (big-endian)" : "") +
              " values";
-    case H5T_STRING: return H5Tis_variable_str(type) > 0 ? "variable-length strings" : "fixed-length strings";
-    case H5T_COMPOUND: return "compound values";
-    case H5T_ENUM: return "enumeration values";
-    case H5T_ARRAY: return "array values";
-    case H5T_VLEN: return "variable-length sequences";
-    case H5T_REFERENCE: return "references";
-    case H5T_OPAQUE: return "opaque values";
-    case H5T_BITFIELD: return "bitfields";
-    case H5T_TIME: return "time values";
-    default: return "values of an unknown type";
+    case H5T_STRING:
+      return H5Tis_variable_str(type) > 0 ? "variable-length strings" : "fixed-length strings";
+    case H5T_COMPOUND:
+      return "compound values";
+    case H5T_ENUM:
+      return "enumeration values";
+    case H5T_ARRAY:
+      return "array values";
+    case H5T_VLEN:
+      return "variable-length sequences";
+    case H5T_REFERENCE:
+      return "references";
+    case H5T_OPAQUE:
+      return "opaque values";
+    case H5T_BITFIELD:
+      return "bitfields";
+    case H5T_TIME:
+      return "time values";
+    default:
+      return "values of an unknown type";
   }
 }
 
@@ -534,9 +560,9 @@ class RawChecks {
     if (size < 4 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 3, 1, b3))
       return type == 0x03 || type == 0x05 || type == 0x08 ? "has a damaged object header message" : "";
     if (type == 0x03) {  // datatype: class and version, bit fields, size; fixed or floating point, or a string
-      static const char* const kClasses[] = {"integer", "floating-point", "time", "fixed-length string", "bitfield",
-                                             "opaque", "compound", "reference", "enumeration", "variable-length",
-                                             "array"};
+      static const char* const kClasses[] = {"integer",     "floating-point",  "time",     "fixed-length string",
+                                             "bitfield",    "opaque",          "compound", "reference",
+                                             "enumeration", "variable-length", "array"};
       const std::uint64_t cls = b0 & 0x0f, version = b0 >> 4;
       std::uint64_t bytes = 0, base = 0, base_bytes = 0;
       raw_.uint(data + 4, 4, bytes);
@@ -547,8 +573,8 @@ class RawChecks {
                         raw_.uint(data + 12, 4, base_bytes) && base_bytes == 1;
       if (version != 1 || !(number || text))
         return "has an element type the writer never writes (" +
-               std::string(cls < std::size(kClasses) ? kClasses[cls] : "an unknown class") + ", " +
-               bytes_text(bytes) + ", version " + std::to_string(version) + ")";
+               std::string(cls < std::size(kClasses) ? kClasses[cls] : "an unknown class") + ", " + bytes_text(bytes) +
+               ", version " + std::to_string(version) + ")";
     } else if (type == 0x05) {  // fill value, version 2: a size and that many bytes when defined
       if (b0 != 2 || (b3 == 1 && (size < 8 || !raw_.uint(data + 4, 4, n) || n > size - 8)))
         return "has a fill value the writer never writes";
@@ -654,7 +680,7 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     Handle st(string_type(), H5Tclose);
     if (H5Tequal(type, st) <= 0 || extent != H5S_SCALAR)
       return refuse("holds " +
-                    (extent != H5S_SCALAR             ? std::string("an array of strings")
+                    (extent != H5S_SCALAR           ? std::string("an array of strings")
                      : H5Tis_variable_str(type) > 0 ? std::string("a variable-length string of other characters")
                                                     : type_text(type)) +
                     "; a checkpoint's texts are one variable-length UTF-8 string");
@@ -676,11 +702,16 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     }
   } else {
     hid_t mtype = 0;
-    if (H5Tequal(type, H5T_IEEE_F64LE) > 0) v.kind = K::f64, mtype = H5T_NATIVE_DOUBLE;
-    else if (H5Tequal(type, H5T_STD_I64LE) > 0) v.kind = K::i64, mtype = H5T_NATIVE_INT64;
-    else if (H5Tequal(type, H5T_STD_U32LE) > 0) v.kind = K::u32, mtype = H5T_NATIVE_UINT32;
-    else if (H5Tequal(type, H5T_STD_U8LE) > 0) v.kind = K::u8, mtype = H5T_NATIVE_UINT8;
-    else return refuse("holds " + type_text(type) + "; " + kWhatIsRead);
+    if (H5Tequal(type, H5T_IEEE_F64LE) > 0)
+      v.kind = K::f64, mtype = H5T_NATIVE_DOUBLE;
+    else if (H5Tequal(type, H5T_STD_I64LE) > 0)
+      v.kind = K::i64, mtype = H5T_NATIVE_INT64;
+    else if (H5Tequal(type, H5T_STD_U32LE) > 0)
+      v.kind = K::u32, mtype = H5T_NATIVE_UINT32;
+    else if (H5Tequal(type, H5T_STD_U8LE) > 0)
+      v.kind = K::u8, mtype = H5T_NATIVE_UINT8;
+    else
+      return refuse("holds " + type_text(type) + "; " + kWhatIsRead);
     // The declared extent, bounded before anything is allocated for it.
     const std::uint64_t rows = rank == 0 ? 1 : dims[0], cols = rank == 2 ? dims[1] : 1;
     const std::string shape = rank == 2 ? std::to_string(rows) + " x " + std::to_string(cols) : std::to_string(rows);
@@ -698,20 +729,28 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
       if (layout == H5D_COMPACT ? stored != bytes
                                 : stored != 0 && (stored != bytes || at == HADDR_UNDEF || at > visit->file_bytes ||
                                                   bytes > visit->file_bytes - at))
-        return refuse("stores " + bytes_text(stored) + " for " + shape + " values of " +
-                      bytes_text(H5Tget_size(type)) + " (" + bytes_text(bytes) + ")" +
-                      (stored == bytes ? " outside the file" : ""));
+        return refuse("stores " + bytes_text(stored) + " for " + shape + " values of " + bytes_text(H5Tget_size(type)) +
+                      " (" + bytes_text(bytes) + ")" + (stored == bytes ? " outside the file" : ""));
     }
     visit->left -= bytes;
     v.columns = static_cast<std::size_t>(cols);
     void* buf = nullptr;
     const auto count = static_cast<std::size_t>(n);
     switch (v.kind) {
-      case K::f64: v.f64.resize(count), buf = v.f64.data(); break;
-      case K::i64: v.i64.resize(count), buf = v.i64.data(); break;
-      case K::u32: v.u32.resize(count), buf = v.u32.data(); break;
-      case K::u8: v.u8.resize(count), buf = v.u8.data(); break;
-      case K::text: break;
+      case K::f64:
+        v.f64.resize(count), buf = v.f64.data();
+        break;
+      case K::i64:
+        v.i64.resize(count), buf = v.i64.data();
+        break;
+      case K::u32:
+        v.u32.resize(count), buf = v.u32.data();
+        break;
+      case K::u8:
+        v.u8.resize(count), buf = v.u8.data();
+        break;
+      case K::text:
+        break;
     }
     if (n > 0) rc = H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   }

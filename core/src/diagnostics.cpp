@@ -68,7 +68,8 @@ Diagnostics::Handle Diagnostics::declare_vector(const std::string& source, const
 }
 
 void Diagnostics::publish_vector(Handle h, double time, const std::vector<double>& values) {
-  if (h >= vectors_.size()) throw std::logic_error("publish_vector: no vector diagnostic with handle " + std::to_string(h));
+  if (h >= vectors_.size())
+    throw std::logic_error("publish_vector: no vector diagnostic with handle " + std::to_string(h));
   auto& v = vectors_[h];
   if (values.size() != v.values.size())
     throw std::logic_error("publish_vector: '" + v.name() + "' has " + std::to_string(v.values.size()) +

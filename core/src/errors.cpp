@@ -18,8 +18,7 @@ static std::string compose(const SourceLocation& w, const std::string& msg) {
   return w.known() ? w.str() + ": " + msg : msg;
 }
 
-InputError::InputError(SourceLocation where, std::string message, std::string component,
-                       std::string parameter)
+InputError::InputError(SourceLocation where, std::string message, std::string component, std::string parameter)
     : std::runtime_error(compose(where, message)),
       where_(std::move(where)),
       message_(std::move(message)),

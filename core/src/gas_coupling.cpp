@@ -77,19 +77,20 @@ GasFieldIds find_gas_fields(const GridFields& g) {
   id.momentum_source = g.find(gas_field::kMomentumSource);
   id.drag = g.find(gas_field::kDrag);
   if ((id.voidage < 0 || id.velocity < 0 || id.pressure < 0 || id.pressure_gradient < 0 || id.density < 0 ||
-               id.open_fraction < 0 || id.drag_coefficient < 0 || id.momentum_source < 0 || id.drag < 0))
+       id.open_fraction < 0 || id.drag_coefficient < 0 || id.momentum_source < 0 || id.drag < 0))
     throw std::logic_error("the gas grid lacks the standard fields (call add_gas_fields when making it)");
   return id;
 }
-
 
 void cell_weights(const GridSpec& spec, const Vec3& x, const std::uint32_t* merge, CellWeights& out) {
   int i[2], j[2], k[2];
   double fx, fy = 0, fz;
   axis_weights((x.x() - spec.origin.x()) / spec.spacing.x(), spec.cells[0], i[0], i[1], fx);
   axis_weights((x.z() - spec.origin.z()) / spec.spacing.z(), spec.cells[2], k[0], k[1], fz);
-  if (spec.dimensions == 3) axis_weights((x.y() - spec.origin.y()) / spec.spacing.y(), spec.cells[1], j[0], j[1], fy);
-  else j[0] = j[1] = 0;
+  if (spec.dimensions == 3)
+    axis_weights((x.y() - spec.origin.y()) / spec.spacing.y(), spec.cells[1], j[0], j[1], fy);
+  else
+    j[0] = j[1] = 0;
   const double wx[2] = {1 - fx, fx}, wy[2] = {1 - fy, fy}, wz[2] = {1 - fz, fz};
   const int ny = spec.dimensions == 3 ? 2 : 1;
   out.n = 0;
@@ -126,7 +127,8 @@ void merge_cut_cells(const GridSpec& spec, const double* open, double min_open, 
       }
 }
 
-void add_gas_boundary(State& st, const Parameters& p, GasBoundary::Kind kind, double value, const std::string& instance) {
+void add_gas_boundary(State& st, const Parameters& p, GasBoundary::Kind kind, double value,
+                      const std::string& instance) {
   const std::string& wall = p.string("wall");
   bool found = false;
   for (const auto& w : st.walls) found = found || w.name == wall;
@@ -134,7 +136,8 @@ void add_gas_boundary(State& st, const Parameters& p, GasBoundary::Kind kind, do
     throw p.error("wall", "the scene has no wall " + wall + " (set up before this component): list a box or " +
                               "vibrating_box component before it");
   for (const auto& b : st.gas.boundaries)
-    if (b.wall == wall) throw p.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
+    if (b.wall == wall)
+      throw p.error("wall", "wall " + wall + " already has a gas boundary, from component '" + b.instance + "'");
   st.gas.boundaries.push_back({wall, kind, value, instance, p.block_location()});
 }
 
@@ -148,9 +151,12 @@ void update_open_fraction(State& st) {
     for (int d = 0; d < 3; ++d)
       if (std::fabs(std::fabs(w.normal[d]) - 1) < 1e-12) axis = d;
     if (axis < 0)
-      throw RunError("wall " + w.name + " is not normal to x, y or z: the gas grid's cut cells need axis-aligned walls");
-    if (w.normal[axis] > 0) lo[axis] = std::max(lo[axis], w.point[axis]);
-    else hi[axis] = std::min(hi[axis], w.point[axis]);
+      throw RunError("wall " + w.name +
+                     " is not normal to x, y or z: the gas grid's cut cells need axis-aligned walls");
+    if (w.normal[axis] > 0)
+      lo[axis] = std::max(lo[axis], w.point[axis]);
+    else
+      hi[axis] = std::min(hi[axis], w.point[axis]);
   }
   std::vector<double> f[3];
   for (int d = 0; d < 3; ++d) {
@@ -158,13 +164,15 @@ void update_open_fraction(State& st) {
     f[du].resize(static_cast<std::size_t>(spec.cells[du]));
     for (int i = 0; i < spec.cells[du]; ++i) {
       const double a = spec.origin[d] + i * spec.spacing[d], b = a + spec.spacing[d];
-      f[du][static_cast<std::size_t>(i)] = std::clamp((std::min(b, hi[d]) - std::max(a, lo[d])) / spec.spacing[d], 0.0, 1.0);
+      f[du][static_cast<std::size_t>(i)] =
+          std::clamp((std::min(b, hi[d]) - std::max(a, lo[d])) / spec.spacing[d], 0.0, 1.0);
     }
   }
   for (int k = 0; k < spec.cells[2]; ++k)
     for (int j = 0; j < spec.cells[1]; ++j)
       for (int i = 0; i < spec.cells[0]; ++i)
-        alpha[spec.index(i, j, k)] = f[0][static_cast<std::size_t>(i)] * f[1][static_cast<std::size_t>(j)] * f[2][static_cast<std::size_t>(k)];
+        alpha[spec.index(i, j, k)] =
+            f[0][static_cast<std::size_t>(i)] * f[1][static_cast<std::size_t>(j)] * f[2][static_cast<std::size_t>(k)];
 }
 
 void couple_particles_to_gas(State& st, int threads) {
@@ -210,26 +218,27 @@ void couple_particles_to_gas(State& st, int threads) {
     gc.inputs.resize(n);
     gc.corrections.resize(n);
     parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const CellWeights& w = gc.weights[i];
-      double e, rg, ug[3];
-      gather<1>(eps, w, &e);
-      gather<1>(rho, w, &rg);
-      gather<3>(u, w, ug);
-      const double slip = std::sqrt((ug[0] - v[i].x()) * (ug[0] - v[i].x()) + (ug[1] - v[i].y()) * (ug[1] - v[i].y()) +
-                                    (ug[2] - v[i].z()) * (ug[2] - v[i].z()));
-      const double d = 2 * r[i], ec = std::clamp(e, gc.min_voidage, 1.0);
-      gc.inputs[i] = DragInput{ec, d * rg * ec * slip / mu, d, mu};
-    }
-    gc.closure->coefficients(gc.inputs.data() + lo, gc.corrections.data() + lo, hi - lo);
+      for (std::size_t i = lo; i < hi; ++i) {
+        const CellWeights& w = gc.weights[i];
+        double e, rg, ug[3];
+        gather<1>(eps, w, &e);
+        gather<1>(rho, w, &rg);
+        gather<3>(u, w, ug);
+        const double slip =
+            std::sqrt((ug[0] - v[i].x()) * (ug[0] - v[i].x()) + (ug[1] - v[i].y()) * (ug[1] - v[i].y()) +
+                      (ug[2] - v[i].z()) * (ug[2] - v[i].z()));
+        const double d = 2 * r[i], ec = std::clamp(e, gc.min_voidage, 1.0);
+        gc.inputs[i] = DragInput{ec, d * rg * ec * slip / mu, d, mu};
+      }
+      gc.closure->coefficients(gc.inputs.data() + lo, gc.corrections.data() + lo, hi - lo);
     });
     for (std::size_t i = 0; i < n; ++i) {
       const double F = gc.corrections[i];
       if (!std::isfinite(F) || F < 0)
-        throw RunError("drag closure '" + gc.closure_instance + "' gave F = " + std::to_string(F) +
-                       " at voidage " + std::to_string(gc.inputs[i].voidage) + ", Re " +
-                       std::to_string(gc.inputs[i].reynolds) + " (particle id " +
-                       std::to_string(st.particles.id()[i]) + "); a closure must be finite and non-negative");
+        throw RunError("drag closure '" + gc.closure_instance + "' gave F = " + std::to_string(F) + " at voidage " +
+                       std::to_string(gc.inputs[i].voidage) + ", Re " + std::to_string(gc.inputs[i].reynolds) +
+                       " (particle id " + std::to_string(st.particles.id()[i]) +
+                       "); a closure must be finite and non-negative");
       gc.beta[i] = 3 * kPi * mu * (2 * r[i]) * F;
     }
   }
@@ -281,7 +290,8 @@ void apply_gas_forces(State& st, int threads) {
   for (std::size_t i = 0; i < n; ++i) {  // (in particle order: the same sums for any thread count)
     const CellWeights& w = gc.weights[i];
     for (int k = 0; k < w.n; ++k)
-      for (int c = 0; c < 3; ++c) drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * gc.drag[i][c];
+      for (int c = 0; c < 3; ++c)
+        drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * gc.drag[i][c];
   }
 }
 

@@ -82,7 +82,9 @@ struct NeighborList::Grid {
     if (s >= static_cast<double>(top)) return top;
     return static_cast<std::int64_t>(s);
   }
-  std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const { return (cz * dims[1] + cy) * dims[0] + cx; }
+  std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
+    return (cz * dims[1] + cy) * dims[0] + cx;
+  }
   std::uint32_t cell_of(const Vec3& x) const {
     return static_cast<std::uint32_t>(index(coord(x, 0), coord(x, 1), coord(x, 2)));
   }
@@ -158,7 +160,8 @@ void NeighborList::sort_and_build(ParticleArrays& p,
 // When the particles are sorted by cell (the usual case) the pair (a, b) found
 // has a < b, comes out grouped by a with b ascending, and the threads' parts
 // join in order; otherwise the pairs are sorted at the end.
-void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid, const std::vector<std::uint32_t>& cell_of) {
+void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
+                                    const std::vector<std::uint32_t>& cell_of) {
   const std::size_t n = p.size();
   const Vec3* x = p.position();
   const double* r = p.radius();

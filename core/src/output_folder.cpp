@@ -64,7 +64,8 @@ void OutputFolder::prepare_new_run() {
   check_new_run();
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec) throw InputError(where_, "cannot create output folder '" + dir_.string() + "': " + ec.message(), "", "output");
+  if (ec)
+    throw InputError(where_, "cannot create output folder '" + dir_.string() + "': " + ec.message(), "", "output");
   read_marker();
   // An earlier run's files go (only regular files it recorded: never a link,
   // never a file it did not write), so that none of them is mistaken for this run's.

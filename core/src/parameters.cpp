@@ -8,14 +8,22 @@ namespace granflow {
 
 std::string type_name(ParamType t) {
   switch (t) {
-    case ParamType::Number: return "number";
-    case ParamType::Integer: return "integer";
-    case ParamType::Bool: return "bool";
-    case ParamType::String: return "string";
-    case ParamType::Enum: return "enum";
-    case ParamType::Vector3: return "3-vector";
-    case ParamType::List: return "list";
-    case ParamType::Block: return "block";
+    case ParamType::Number:
+      return "number";
+    case ParamType::Integer:
+      return "integer";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::String:
+      return "string";
+    case ParamType::Enum:
+      return "enum";
+    case ParamType::Vector3:
+      return "3-vector";
+    case ParamType::List:
+      return "list";
+    case ParamType::Block:
+      return "block";
   }
   return "?";
 }
@@ -27,19 +35,70 @@ ParamSpec& ParamSpec::with_unit(std::string u) {
   unit_si = parse_unit(unit);  // a bad declared unit is a programming error: throws
   return *this;
 }
-ParamSpec& ParamSpec::make_required() { required = true; has_default = false; return *this; }
-ParamSpec& ParamSpec::default_number(double v) { def_number = v; has_default = true; return *this; }
-ParamSpec& ParamSpec::default_integer(long long v) { def_integer = v; has_default = true; return *this; }
-ParamSpec& ParamSpec::default_bool(bool v) { def_bool = v; has_default = true; return *this; }
-ParamSpec& ParamSpec::default_string(std::string v) { def_string = std::move(v); has_default = true; return *this; }
-ParamSpec& ParamSpec::default_vec3(const Vec3& v) { def_vec3 = v; has_default = true; return *this; }
-ParamSpec& ParamSpec::default_numbers(std::vector<double> v) { def_numbers = std::move(v); has_default = true; return *this; }
-ParamSpec& ParamSpec::at_least(double v) { min = v; min_exclusive = false; return *this; }
-ParamSpec& ParamSpec::above(double v) { min = v; min_exclusive = true; return *this; }
-ParamSpec& ParamSpec::at_most(double v) { max = v; max_exclusive = false; return *this; }
-ParamSpec& ParamSpec::below(double v) { max = v; max_exclusive = true; return *this; }
-ParamSpec& ParamSpec::items(std::size_t lo, std::size_t hi) { min_items = lo; max_items = hi; return *this; }
-ParamSpec& ParamSpec::describe(std::string d) { doc = std::move(d); return *this; }
+ParamSpec& ParamSpec::make_required() {
+  required = true;
+  has_default = false;
+  return *this;
+}
+ParamSpec& ParamSpec::default_number(double v) {
+  def_number = v;
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::default_integer(long long v) {
+  def_integer = v;
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::default_bool(bool v) {
+  def_bool = v;
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::default_string(std::string v) {
+  def_string = std::move(v);
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::default_vec3(const Vec3& v) {
+  def_vec3 = v;
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::default_numbers(std::vector<double> v) {
+  def_numbers = std::move(v);
+  has_default = true;
+  return *this;
+}
+ParamSpec& ParamSpec::at_least(double v) {
+  min = v;
+  min_exclusive = false;
+  return *this;
+}
+ParamSpec& ParamSpec::above(double v) {
+  min = v;
+  min_exclusive = true;
+  return *this;
+}
+ParamSpec& ParamSpec::at_most(double v) {
+  max = v;
+  max_exclusive = false;
+  return *this;
+}
+ParamSpec& ParamSpec::below(double v) {
+  max = v;
+  max_exclusive = true;
+  return *this;
+}
+ParamSpec& ParamSpec::items(std::size_t lo, std::size_t hi) {
+  min_items = lo;
+  max_items = hi;
+  return *this;
+}
+ParamSpec& ParamSpec::describe(std::string d) {
+  doc = std::move(d);
+  return *this;
+}
 
 static std::string fmt(double v) { return number_text(v); }
 
@@ -68,11 +127,15 @@ std::string ParamSpec::default_text() const {
   const std::string u = unit.empty() ? "" : " " + unit;
   const double f = unit_si.factor;
   switch (type) {
-    case ParamType::Number: return fmt(def_number / f) + u;
-    case ParamType::Integer: return std::to_string(def_integer);
-    case ParamType::Bool: return def_bool ? "true" : "false";
+    case ParamType::Number:
+      return fmt(def_number / f) + u;
+    case ParamType::Integer:
+      return std::to_string(def_integer);
+    case ParamType::Bool:
+      return def_bool ? "true" : "false";
     case ParamType::String:
-    case ParamType::Enum: return def_string.empty() ? "\"\"" : def_string;
+    case ParamType::Enum:
+      return def_string.empty() ? "\"\"" : def_string;
     case ParamType::Vector3:
       return "[" + fmt(def_vec3.x() / f) + ", " + fmt(def_vec3.y() / f) + ", " + fmt(def_vec3.z() / f) + "]" + u;
     case ParamType::List: {
@@ -80,7 +143,8 @@ std::string ParamSpec::default_text() const {
       for (std::size_t i = 0; i < def_numbers.size(); ++i) s += (i ? ", " : "") + fmt(def_numbers[i] / f);
       return s + "]" + u;
     }
-    case ParamType::Block: return "(block)";
+    case ParamType::Block:
+      return "(block)";
   }
   return "";
 }
@@ -88,12 +152,15 @@ std::string ParamSpec::default_text() const {
 std::string ParamSpec::type_text() const {
   std::string u = unit.empty() ? "" : " [" + unit + "]";
   switch (type) {
-    case ParamType::Enum: return "enum {" + join(choices, ", ") + "}";
+    case ParamType::Enum:
+      return "enum {" + join(choices, ", ") + "}";
     case ParamType::List:
       return "list of " + (element == ParamType::Block ? std::string("blocks") : type_name(element)) + u;
     case ParamType::Number:
-    case ParamType::Vector3: return type_name(type) + u;
-    default: return type_name(type);
+    case ParamType::Vector3:
+      return type_name(type) + u;
+    default:
+      return type_name(type);
   }
 }
 
@@ -154,11 +221,10 @@ std::vector<std::string> ParamSchema::names() const {
 
 const ParamValue& Parameters::get(const std::string& name, ParamType t) const {
   auto it = values_.find(name);
-  if (it == values_.end())
-    throw std::logic_error("parameter '" + name + "' is not declared by " + context_.what);
+  if (it == values_.end()) throw std::logic_error("parameter '" + name + "' is not declared by " + context_.what);
   if (it->second.type != t)
-    throw std::logic_error("parameter '" + name + "' of " + context_.what + " is a " +
-                           type_name(it->second.type) + ", read as " + type_name(t));
+    throw std::logic_error("parameter '" + name + "' of " + context_.what + " is a " + type_name(it->second.type) +
+                           ", read as " + type_name(t));
   if (!it->second.present)
     throw std::logic_error("parameter '" + name + "' of " + context_.what +
                            " has no value and no default; check has() first");
@@ -174,8 +240,12 @@ const std::string& Parameters::string(const std::string& n) const {
 }
 const Vec3& Parameters::vec3(const std::string& n) const { return get(n, ParamType::Vector3).vec3; }
 const std::vector<double>& Parameters::numbers(const std::string& n) const { return get(n, ParamType::List).numbers; }
-const std::vector<long long>& Parameters::integers(const std::string& n) const { return get(n, ParamType::List).integers; }
-const std::vector<std::string>& Parameters::strings(const std::string& n) const { return get(n, ParamType::List).strings; }
+const std::vector<long long>& Parameters::integers(const std::string& n) const {
+  return get(n, ParamType::List).integers;
+}
+const std::vector<std::string>& Parameters::strings(const std::string& n) const {
+  return get(n, ParamType::List).strings;
+}
 const Parameters& Parameters::block(const std::string& n) const { return get(n, ParamType::Block).blocks.front(); }
 const std::vector<Parameters>& Parameters::blocks(const std::string& n) const { return get(n, ParamType::List).blocks; }
 bool Parameters::has(const std::string& n) const {
@@ -193,8 +263,8 @@ SourceLocation Parameters::location(const std::string& n) const {
   return (it != values_.end() && it->second.location.known()) ? it->second.location : location_;
 }
 InputError Parameters::error(const std::string& name, const std::string& message) const {
-  return InputError(location(name), "parameter '" + name + "' of " + context_.what + ": " + message,
-                    context_.component, name);
+  return InputError(location(name), "parameter '" + name + "' of " + context_.what + ": " + message, context_.component,
+                    name);
 }
 
 // ---- validation ------------------------------------------------------------
@@ -210,8 +280,8 @@ struct Validator {
 
   double number(const YNode& n, const ParamSpec& s) const {
     if (!n.is_scalar())
-      fail(n.location, s, "expected a number" + std::string(s.unit.empty() ? "" : " in " + s.unit) +
-                              ", got " + n.kind_name());
+      fail(n.location, s,
+           "expected a number" + std::string(s.unit.empty() ? "" : " in " + s.unit) + ", got " + n.kind_name());
     Quantity q;
     try {
       q = parse_quantity(n.scalar);
@@ -252,8 +322,12 @@ struct Validator {
     v.from_scenario = true;
     v.location = n.location;
     switch (s.type) {
-      case ParamType::Number: v.number = number(n, s); break;
-      case ParamType::Integer: v.integer = integer(n, s); break;
+      case ParamType::Number:
+        v.number = number(n, s);
+        break;
+      case ParamType::Integer:
+        v.integer = integer(n, s);
+        break;
       case ParamType::Bool:
         if (n.is_scalar() && (n.scalar == "true" || n.scalar == "True" || n.scalar == "TRUE"))
           v.boolean = true;
@@ -272,17 +346,18 @@ struct Validator {
         for (const auto& c : s.choices) ok = ok || c == n.scalar;
         if (!ok) {
           std::string hint = did_you_mean(n.scalar, s.choices);
-          fail(n.location, s, "'" + n.scalar + "' is not one of {" + join(s.choices) + "}" +
-                                  (hint.empty() ? "" : "; " + hint));
+          fail(n.location, s,
+               "'" + n.scalar + "' is not one of {" + join(s.choices) + "}" + (hint.empty() ? "" : "; " + hint));
         }
         v.text = n.scalar;
         break;
       }
       case ParamType::Vector3: {
         if (!n.is_sequence() || n.items.size() != 3)
-          fail(n.location, s, "expected a list of 3 numbers like [0, 0, -9.81]" +
-                                  std::string(s.unit.empty() ? "" : " (each may carry a unit: [0, 0, -9.81 m/s^2])") +
-                                  ", got " + (n.is_sequence() ? "a list of " + std::to_string(n.items.size()) : n.kind_name()));
+          fail(n.location, s,
+               "expected a list of 3 numbers like [0, 0, -9.81]" +
+                   std::string(s.unit.empty() ? "" : " (each may carry a unit: [0, 0, -9.81 m/s^2])") + ", got " +
+                   (n.is_sequence() ? "a list of " + std::to_string(n.items.size()) : n.kind_name()));
         ParamSpec each = s;
         each.min.reset();
         each.max.reset();
@@ -297,10 +372,16 @@ struct Validator {
         for (std::size_t i = 0; i < count; ++i) {
           const YNode& item = n.items[i];
           switch (s.element) {
-            case ParamType::Number: v.numbers.push_back(number(item, s)); break;
-            case ParamType::Integer: v.integers.push_back(integer(item, s)); break;
+            case ParamType::Number:
+              v.numbers.push_back(number(item, s));
+              break;
+            case ParamType::Integer:
+              v.integers.push_back(integer(item, s));
+              break;
             case ParamType::String:
-              if (!item.is_scalar()) fail(item.location, s, "item " + std::to_string(i + 1) + ": expected a string, got " + item.kind_name());
+              if (!item.is_scalar())
+                fail(item.location, s,
+                     "item " + std::to_string(i + 1) + ": expected a string, got " + item.kind_name());
               v.strings.push_back(item.scalar);
               break;
             case ParamType::Block: {
@@ -308,7 +389,8 @@ struct Validator {
               v.blocks.push_back(validate_parameters(*s.block, item, sub));
               break;
             }
-            default: throw std::logic_error("unsupported list element");
+            default:
+              throw std::logic_error("unsupported list element");
           }
         }
         break;
@@ -336,7 +418,8 @@ struct Validator {
       // An absent block is validated as an empty one: its own defaults apply
       // and its own required entries are reported.
       v.present = true;
-      v.blocks.push_back(validate_parameters(*s.block, YNode{}, ParamContext{ctx.what + ", block '" + s.name + "'", ctx.component}));
+      v.blocks.push_back(
+          validate_parameters(*s.block, YNode{}, ParamContext{ctx.what + ", block '" + s.name + "'", ctx.component}));
     }
     return v;
   }
@@ -350,7 +433,8 @@ Parameters validate_parameters(const ParamSchema& schema, const YNode& node, con
   p.context_ = ctx;
   p.location_ = node.location;
   if (!node.is_map() && !node.is_null())
-    throw InputError(node.location, ctx.what + ": expected a map of parameters, got " + node.kind_name(), ctx.component);
+    throw InputError(node.location, ctx.what + ": expected a map of parameters, got " + node.kind_name(),
+                     ctx.component);
   Validator val{ctx};
   for (const auto& e : node.entries) {
     if (schema.find(e.key)) continue;
@@ -360,11 +444,11 @@ Parameters validate_parameters(const ParamSchema& schema, const YNode& node, con
     std::vector<std::string> known = schema.names();
     known.insert(known.end(), extra_keys.begin(), extra_keys.end());
     std::string hint = did_you_mean(e.key, known);
-    throw InputError(e.key_location,
-                     "unknown key '" + e.key + "' in " + ctx.what + ": " +
-                         (hint.empty() ? "valid keys are: " + (known.empty() ? std::string("(none)") : join(known))
-                                       : hint),
-                     ctx.component, e.key);
+    throw InputError(
+        e.key_location,
+        "unknown key '" + e.key + "' in " + ctx.what + ": " +
+            (hint.empty() ? "valid keys are: " + (known.empty() ? std::string("(none)") : join(known)) : hint),
+        ctx.component, e.key);
   }
   for (const auto& s : schema.specs()) {
     const YNode::Entry* e = node.find_entry(s.name);
@@ -389,8 +473,10 @@ Parameters validate_parameters(const ParamSchema& schema, const YNode& node, con
 static std::string md_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '|') o += "\\|";
-    else o += c;
+    if (c == '|')
+      o += "\\|";
+    else
+      o += c;
   }
   return o;
 }

@@ -75,7 +75,6 @@ std::vector<fs::path> PluginLoader::trusted_dirs() const {
   return d;
 }
 
-
 void PluginLoader::add_scene_dir(const fs::path& dir, const std::string& requester) {
   if (!allow_scene_plugins_ && !inside_any(dir, trusted_dirs()))
     throw PluginError("'" + requester + "' asks to load plugins from the folder '" + resolved(dir).string() +
@@ -128,10 +127,9 @@ fs::path PluginLoader::find_file(const std::string& name) const {
   return {};
 }
 
-
 const PluginRecord& PluginLoader::load(const std::string& name_or_path) {
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       (name_or_path.size() > 3 && name_or_path.ends_with(".so"));
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos || (name_or_path.size() > 3 && name_or_path.ends_with(".so"));
   if (is_path) return load_file(name_or_path);
   fs::path f = find_file(name_or_path);
   if (f.empty()) {

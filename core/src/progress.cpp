@@ -30,11 +30,13 @@ void Progress::begin(std::size_t particles, std::int64_t first_step) {
   particles_ = particles;
   first_step_ = first_step;
   start_ = std::chrono::steady_clock::now();
-  next_ = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
+  next_ = start_ +
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
 }
 
 void Progress::print(std::int64_t done, double time, std::chrono::steady_clock::time_point now) {
-  next_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
+  next_ =
+      now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(interval_));
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double fraction = steps_ > 0 ? static_cast<double>(done) / static_cast<double>(steps_) : 1.0;
   const auto run = static_cast<double>(done - first_step_);  // steps since the clock started
@@ -46,8 +48,7 @@ void Progress::print(std::int64_t done, double time, std::chrono::steady_clock::
     std::snprintf(eta, sizeof eta, "%lld:%02lld:%02lld", s / 3600, s / 60 % 60, s % 60);
   }
   std::fprintf(out_, "%sprogress: t = %.4g s of %.4g s (%.1f%%), %.3g particle-steps/s, %s left%s",
-               terminal_ ? "\r\033[K" : "", time, end_time_, 100.0 * fraction, rate, eta,
-               terminal_ ? "" : "\n");
+               terminal_ ? "\r\033[K" : "", time, end_time_, 100.0 * fraction, rate, eta, terminal_ ? "" : "\n");
   std::fflush(out_);
   printed_ = true;
 }

@@ -34,8 +34,10 @@ std::vector<const ComponentInfo*> Registry::all() const {
 
 void Registry::remove_plugin(const std::string& plugin) {
   for (auto it = components_.begin(); it != components_.end();) {
-    if (it->second.plugin == plugin) it = components_.erase(it);
-    else ++it;
+    if (it->second.plugin == plugin)
+      it = components_.erase(it);
+    else
+      ++it;
   }
 }
 

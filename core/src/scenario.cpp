@@ -67,8 +67,9 @@ struct Loader {
     files.push_back(canon);
     if (root.is_null()) root.kind = YNode::Kind::Map;
     if (!root.is_map())
-      throw InputError(root.location, "a scenario must be a map of sections (simulation, species, components, ...), got " +
-                                          root.kind_name());
+      throw InputError(
+          root.location,
+          "a scenario must be a map of sections (simulation, species, components, ...), got " + root.kind_name());
     stack.push_back(canon);
     const fs::path dir = canon.parent_path();
     YNode merged;
@@ -132,41 +133,67 @@ const ParamSchema& simulation_schema() {
     p.number("time_step", "s").make_required().above(0).describe("particle time step (the base step of the scheduler)");
     p.number("end_time", "s").make_required().at_least(0).describe("simulated time at which the run stops");
     p.number("start_time", "s").default_number(0).at_least(0).describe("simulated time at the start");
-    p.integer("seed").default_integer(1).at_least(0).at_most(9.0e15).describe("seed of the run's random generator (recorded in outputs)");
-    p.string("output").default_string("").describe("output folder (default: runs/<scenario name>), relative to the working directory");
+    p.integer("seed").default_integer(1).at_least(0).at_most(9.0e15).describe(
+        "seed of the run's random generator (recorded in outputs)");
+    p.string("output").default_string("").describe(
+        "output folder (default: runs/<scenario name>), relative to the working directory");
     p.boolean("overwrite").default_bool(false).describe("allow writing into an output folder that already holds a run");
-    p.number("step_fraction").default_number(0.25).above(0).at_most(1).describe(
-        "time-step guard: time_step may be at most this fraction of the shortest contact time of the lightest pair");
-    p.boolean("allow_large_time_step").default_bool(false).describe("run even when the time-step guard refuses (prints a warning)");
+    p.number("step_fraction")
+        .default_number(0.25)
+        .above(0)
+        .at_most(1)
+        .describe(
+            "time-step guard: time_step may be at most this fraction of the shortest contact time of the lightest "
+            "pair");
+    p.boolean("allow_large_time_step")
+        .default_bool(false)
+        .describe("run even when the time-step guard refuses (prints a warning)");
     p.integer("threads").default_integer(1).at_least(0).at_most(1024).describe(
         "threads for the particle loops (0: all cores); results are identical run to run for a given count, "
         "and differ in the last digits between counts (the order of summation)");
-    ParamSchema settle("Settle the inserted particles to a resting bed before the run: the scene runs with its "
-                       "boundaries held still at their start position (no output) until every particle is slower "
-                       "than `speed`; then all particles are put at rest and the run starts at start_time, with "
-                       "the boundaries moving from their start position and velocity.");
-    settle.number("max_time", "s").default_number(0).at_least(0).describe(
-        "settling time allowed (0: no settling); a bed still moving after it is a run error that gives the speed reached");
-    settle.number("speed", "m/s").default_number(1e-3).above(0).describe("at rest when every particle is slower than this");
-    settle.number("check_interval", "s").default_number(5e-3).above(0).describe(
-        "simulated time between checks of the speed; the first check comes after one interval, so that particles "
-        "inserted at rest are not taken for a resting bed (free fall reaches g t = 0.05 m/s in 5 ms)");
+    ParamSchema settle(
+        "Settle the inserted particles to a resting bed before the run: the scene runs with its "
+        "boundaries held still at their start position (no output) until every particle is slower "
+        "than `speed`; then all particles are put at rest and the run starts at start_time, with "
+        "the boundaries moving from their start position and velocity.");
+    settle.number("max_time", "s")
+        .default_number(0)
+        .at_least(0)
+        .describe(
+            "settling time allowed (0: no settling); a bed still moving after it is a run error that gives the speed "
+            "reached");
+    settle.number("speed", "m/s")
+        .default_number(1e-3)
+        .above(0)
+        .describe("at rest when every particle is slower than this");
+    settle.number("check_interval", "s")
+        .default_number(5e-3)
+        .above(0)
+        .describe(
+            "simulated time between checks of the speed; the first check comes after one interval, so that particles "
+            "inserted at rest are not taken for a resting bed (free fall reaches g t = 0.05 m/s in 5 ms)");
     p.block("settle", settle).describe("settle the bed before the run (default: no settling)");
-    ParamSchema cp("Checkpoints: HDF5 files checkpoint_<step>.h5 in the output folder holding everything the run "
-                   "needs to continue bit for bit (`granflow run SCENE --restart FILE`). Written atomically "
-                   "(temporary file, fsync, rename) after every stage of a step has run. None unless `every`, "
-                   "`interval` or `wall_interval` is set.");
+    ParamSchema cp(
+        "Checkpoints: HDF5 files checkpoint_<step>.h5 in the output folder holding everything the run "
+        "needs to continue bit for bit (`granflow run SCENE --restart FILE`). Written atomically "
+        "(temporary file, fsync, rename) after every stage of a step has run. None unless `every`, "
+        "`interval` or `wall_interval` is set.");
     cp.integer("every").at_least(1).describe("a checkpoint every this many steps");
-    cp.number("interval", "s").above(0).describe(
-        "a checkpoint every this much simulated time; must be a whole number of time steps (or give `every`)");
-    cp.number("wall_interval", "s").above(0).describe(
-        "a checkpoint whenever this much wall-clock time has passed since the last one (with or without `every`)");
+    cp.number("interval", "s")
+        .above(0)
+        .describe(
+            "a checkpoint every this much simulated time; must be a whole number of time steps (or give `every`)");
+    cp.number("wall_interval", "s")
+        .above(0)
+        .describe(
+            "a checkpoint whenever this much wall-clock time has passed since the last one (with or without `every`)");
     cp.integer("keep").default_integer(2).at_least(1).at_most(1000).describe(
         "how many of the latest checkpoints to keep; older ones are removed once a newer one is on disk");
     cp.boolean("at_end").default_bool(true).describe("also write one at the end of the run, before `finish`");
     p.block("checkpoint", cp).describe("checkpoints for restarts (default: none)");
-    p.boolean("sort_particles").default_bool(true).describe(
-        "reorder particles by cell at each neighbour rebuild, for speed; array order changes, ids do not");
+    p.boolean("sort_particles")
+        .default_bool(true)
+        .describe("reorder particles by cell at each neighbour rebuild, for speed; array order changes, ids do not");
     return p;
   }();
   return s;
@@ -174,14 +201,19 @@ const ParamSchema& simulation_schema() {
 
 const ParamSchema& plugins_schema() {
   static const ParamSchema s = [] {
-    ParamSchema p("Where to find plugins beyond the built-in folder and GRANFLOW_PLUGIN_PATH. Plugins are code: a scene "
-                  "may name only folders the user trusts (docs/security.md).");
-    p.list("paths", ParamType::String).describe(
-        "extra plugin folders, relative to the scenario file that names them; accepted only inside a trusted plugin "
-        "folder, or with --allow-scene-plugins (docs/security.md)");
-    p.list("load", ParamType::String).describe(
-        "plugins to load by name or file, for plugins whose components are not named after the plugin; a file must lie "
-        "in a trusted plugin folder (or --allow-scene-plugins)");
+    ParamSchema p(
+        "Where to find plugins beyond the built-in folder and GRANFLOW_PLUGIN_PATH. Plugins are code: a scene "
+        "may name only folders the user trusts (docs/security.md).");
+    p.list("paths", ParamType::String)
+        .describe(
+            "extra plugin folders, relative to the scenario file that names them; accepted only inside a trusted "
+            "plugin "
+            "folder, or with --allow-scene-plugins (docs/security.md)");
+    p.list("load", ParamType::String)
+        .describe(
+            "plugins to load by name or file, for plugins whose components are not named after the plugin; a file must "
+            "lie "
+            "in a trusted plugin folder (or --allow-scene-plugins)");
     return p;
   }();
   return s;
@@ -189,7 +221,8 @@ const ParamSchema& plugins_schema() {
 
 const ParamSchema& species_schema() {
   static const ParamSchema s = [] {
-    ParamSchema p("One particle species. The three masses of SPEC §6 come from three densities; each defaults to `density`.");
+    ParamSchema p(
+        "One particle species. The three masses of SPEC §6 come from three densities; each defaults to `density`.");
     p.number("density", "kg/m^3").make_required().above(0).describe("material density");
     p.number("density_gravity", "kg/m^3").above(0).describe("density of the mass gravity acts on (default: density)");
     p.number("density_collision", "kg/m^3").above(0).describe("density of the mass collisions see (default: density)");
@@ -203,8 +236,11 @@ const ParamSchema& component_common_schema() {
   static const ParamSchema s = [] {
     ParamSchema p("Keys every component block accepts besides its own parameters.");
     p.string("type").make_required().describe("registered component name (see `granflow plugins`)");
-    p.integer("every").at_least(1).describe("run every N particle steps (default: the component's own rate, usually 1)");
-    p.number("interval", "s").above(0).describe("run every this much simulated time; must be a whole number of time steps");
+    p.integer("every").at_least(1).describe(
+        "run every N particle steps (default: the component's own rate, usually 1)");
+    p.number("interval", "s")
+        .above(0)
+        .describe("run every this much simulated time; must be a whole number of time steps");
     p.boolean("enabled").default_bool(true).describe("false leaves the component out of the run");
     return p;
   }();
@@ -233,8 +269,8 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
       all.push_back("extends");
       all.push_back("include");
       std::string hint = did_you_mean(e.key, all);
-      throw InputError(e.key_location, "unknown section '" + e.key + "': " +
-                                           (hint.empty() ? "valid sections are " + join(all) : hint));
+      throw InputError(e.key_location,
+                       "unknown section '" + e.key + "': " + (hint.empty() ? "valid sections are " + join(all) : hint));
     }
   }
   static const YNode kEmpty;
@@ -266,8 +302,10 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
         fs::path f = name;
         const bool is_file = name.find('/') != std::string::npos || name.ends_with(".so");
         if (is_file && f.is_relative()) f = dir_of(at, sc) / f;
-        if (is_file) loader.load_scene_file(f, at.file.empty() ? sc.file.string() : at.file);
-        else loader.load(name);
+        if (is_file)
+          loader.load_scene_file(f, at.file.empty() ? sc.file.string() : at.file);
+        else
+          loader.load(name);
       } catch (const PluginError& e) {
         throw InputError(at, e.what(), "", "load");
       }
@@ -287,7 +325,7 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   const double n = (st.end_time - st.start_time) / st.time_step;
   if (n > 1e13) throw sim.error("time_step", "the run would take " + number_text(n) + " steps (limit 1e13)");
   st.steps = std::fabs(n - std::round(n)) <= 1e-9 * std::max(1.0, n) ? std::llround(n)
-                                                                      : static_cast<std::int64_t>(std::ceil(n));
+                                                                     : static_cast<std::int64_t>(std::ceil(n));
   st.steps = std::max<std::int64_t>(st.steps, 1);
   std::string out = sim.string("output");
   st.output_dir = out.empty() ? fs::path("runs") / sc.file.stem() : fs::path(out);
@@ -311,11 +349,11 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     if (c.has("interval")) {
       const double ratio = c.number("interval") / st.time_step, k = std::round(ratio);
       if (ratio > 1e15 || k < 1 || std::fabs(ratio - k) > 1e-6 * k)
-        throw c.error("interval", "interval " + number_text(c.number("interval")) +
-                                      " s is not a whole number of time steps (" + number_text(st.time_step) +
-                                      " s): the ratio is " + number_text(ratio) + "; use `every: " +
-                                      std::to_string(static_cast<long long>(std::clamp(k, 1.0, 1e15))) +
-                                      "` or adjust the interval");
+        throw c.error("interval",
+                      "interval " + number_text(c.number("interval")) + " s is not a whole number of time steps (" +
+                          number_text(st.time_step) + " s): the ratio is " + number_text(ratio) +
+                          "; use `every: " + std::to_string(static_cast<long long>(std::clamp(k, 1.0, 1e15))) +
+                          "` or adjust the interval");
       st.checkpoint.every = static_cast<std::int64_t>(k);
     }
     if (c.has("wall_interval")) st.checkpoint.wall_interval = c.number("wall_interval");
@@ -328,8 +366,8 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   // Species.
   const YNode& species = section("species");
   if (!species.is_map() && !species.is_null())
-    throw InputError(species.location, "section 'species' must map species names to their properties, got " +
-                                           species.kind_name());
+    throw InputError(species.location,
+                     "section 'species' must map species names to their properties, got " + species.kind_name());
   for (const auto& e : species.entries) {
     if (e.key.empty()) throw InputError(e.key_location, "a species needs a name");
     Parameters p = validate_parameters(species_schema(), e.node, {"species '" + e.key + "'", ""});
@@ -345,8 +383,8 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   // Components.
   const YNode& comps = section("components");
   if (!comps.is_map() && !comps.is_null())
-    throw InputError(comps.location, "section 'components' must map instance names to component blocks, got " +
-                                         comps.kind_name());
+    throw InputError(comps.location,
+                     "section 'components' must map instance names to component blocks, got " + comps.kind_name());
   const std::vector<std::string> common = component_common_schema().names();
   for (const auto& e : comps.entries) {
     const std::string what = "component '" + e.key + "'";
@@ -356,7 +394,8 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     const YNode::Entry* t = e.node.find_entry("type");
     if (!t || !t->node.is_scalar() || t->node.scalar.empty())
       throw InputError(t ? t->node.location : e.key_location,
-                       what + ": missing `type:` (the registered component name, see `granflow plugins`)", e.key, "type");
+                       what + ": missing `type:` (the registered component name, see `granflow plugins`)", e.key,
+                       "type");
     const std::string& type = t->node.scalar;
     const ComponentInfo* info = registry.find(type);
     if (!info) {
@@ -371,15 +410,17 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
       for (const auto& a : loader.available())
         if (std::find(known.begin(), known.end(), a) == known.end()) known.push_back(a);
       std::string hint = did_you_mean(type, known);
-      throw InputError(t->node.location,
-                       what + ": unknown component type '" + type + "'" + (hint.empty() ? "" : "; " + hint) +
-                           " (available: " + (known.empty() ? std::string("none") : join(known)) +
-                           "; plugins are searched in " + [&] {
-                             std::vector<std::string> d;
-                             for (const auto& p : loader.search_dirs()) d.push_back(p.string());
-                             return join(d);
-                           }() + ")",
-                       e.key, "type");
+      throw InputError(
+          t->node.location,
+          what + ": unknown component type '" + type + "'" + (hint.empty() ? "" : "; " + hint) +
+              " (available: " + (known.empty() ? std::string("none") : join(known)) + "; plugins are searched in " +
+              [&] {
+                std::vector<std::string> d;
+                for (const auto& p : loader.search_dirs()) d.push_back(p.string());
+                return join(d);
+              }() +
+              ")",
+          e.key, "type");
     }
     ParamContext ctx{"component '" + e.key + "' (" + type + ")", e.key};
     Parameters own = validate_parameters(info->schema, e.node, ctx, common);
@@ -407,11 +448,10 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
                                        " time steps; at most 1e15 are allowed");
       const double k = std::round(ratio);
       if (k < 1 || std::fabs(ratio - k) > 1e-6 * k)
-        throw cp.error("interval", "interval " + number_text(cp.number("interval")) +
-                                       " s is not a whole number of time steps (" + number_text(st.time_step) +
-                                       " s): the ratio is " + number_text(ratio) + "; use `every: " +
-                                       std::to_string(static_cast<long long>(std::max(1.0, k))) +
-                                       "` or adjust the time step");
+        throw cp.error("interval",
+                       "interval " + number_text(cp.number("interval")) + " s is not a whole number of time steps (" +
+                           number_text(st.time_step) + " s): the ratio is " + number_text(ratio) + "; use `every: " +
+                           std::to_string(static_cast<long long>(std::max(1.0, k))) + "` or adjust the time step");
       spec.every = static_cast<long long>(k);
     }
     if (spec.enabled) r.components.push_back(std::move(spec));
@@ -438,16 +478,18 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
     const ComponentSpec*& slot = c.info->family == "gas" ? gas : drag;
     if (c.info->family != "gas" && c.info->family != "drag") continue;
     if (slot)
-      throw InputError(c.location, "components '" + slot->instance + "' and '" + c.instance + "' are both " +
-                                       (c.info->family == "gas" ? "gas solvers" : "drag closures") +
-                                       "; a scene has at most one (set enabled: false on the other)",
+      throw InputError(c.location,
+                       "components '" + slot->instance + "' and '" + c.instance + "' are both " +
+                           (c.info->family == "gas" ? "gas solvers" : "drag closures") +
+                           "; a scene has at most one (set enabled: false on the other)",
                        c.instance);
     slot = &c;
   }
   if (drag && !gas)
-    throw InputError(drag->location, "component '" + drag->instance + "' (" + drag->info->name +
-                                         "): a drag closure needs a gas solver: add a `gas` component (e.g. `gas: {type: "
-                                         "compressible_gas, ...}`) or remove it",
+    throw InputError(drag->location,
+                     "component '" + drag->instance + "' (" + drag->info->name +
+                         "): a drag closure needs a gas solver: add a `gas` component (e.g. `gas: {type: "
+                         "compressible_gas, ...}`) or remove it",
                      drag->instance);
   r.plugins.assign(loader.loaded().begin(), loader.loaded().end());
   return r;

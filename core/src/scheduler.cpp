@@ -104,7 +104,8 @@ void Scheduler::write_timing_table(std::ostream& out, double wall) const {
                   "settling", settle_total, wall > 0 ? 100.0 * settle_total / wall : 0.0);
     out << buf;
   }
-  std::snprintf(buf, sizeof buf, "  %-18s %12.6f s (whole run%s)\n", "wall", wall, settle_total > 0 ? ", settling included" : "");
+  std::snprintf(buf, sizeof buf, "  %-18s %12.6f s (whole run%s)\n", "wall", wall,
+                settle_total > 0 ? ", settling included" : "");
   out << buf;
 }
 

@@ -16,11 +16,16 @@ namespace granflow {
 namespace fs = std::filesystem;
 
 Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunOptions options)
-    : settings_(r.settings), options_(std::move(options)), overwrite_(r.overwrite || options_.overwrite),
-      output_location_(r.output_location), time_step_location_(r.time_step_location), rng_(r.settings.seed) {
+    : settings_(r.settings),
+      options_(std::move(options)),
+      overwrite_(r.overwrite || options_.overwrite),
+      output_location_(r.output_location),
+      time_step_location_(r.time_step_location),
+      rng_(r.settings.seed) {
   scenario_text_ = to_yaml(scenario.root);
   for (const auto& c : r.components)
-    if (c.enabled && c.info && c.info->family == "insertion") inserters_.push_back({c.instance, c.info->name, c.location});
+    if (c.enabled && c.info && c.info->family == "insertion")
+      inserters_.push_back({c.instance, c.info->name, c.location});
   if (!options_.output_override.empty()) {
     settings_.output_dir = options_.output_override;  // the user's choice, anywhere
   } else if (r.output_given) {
@@ -71,8 +76,9 @@ void Simulation::check_resources(const Scenario& scenario,
                       " bytes + 64 MB");
   if (settings_.checkpoint.enabled())
     plan.add_disk(static_cast<double>(settings_.checkpoint.keep + 1) * plan.particles * kCheckpointBytesPerParticle,
-                  "checkpoints: " + std::to_string(settings_.checkpoint.keep + 1) + " x " + number_text(plan.particles) +
-                      " particles x " + number_text(kCheckpointBytesPerParticle) + " bytes");
+                  "checkpoints: " + std::to_string(settings_.checkpoint.keep + 1) + " x " +
+                      number_text(plan.particles) + " particles x " + number_text(kCheckpointBytesPerParticle) +
+                      " bytes");
   const SourceLocation where{scenario.file.string(), 0, 0};
   auto gb = [](double b) { return number_text(std::round(b / 1e7) / 100) + " GB"; };
   const std::string config = user_config_file().string();
@@ -83,17 +89,18 @@ void Simulation::check_resources(const Scenario& scenario,
     throw InputError(where, "the scene plans " + number_text(plan.grid_cells) + " gas cells; at most 2e9");
   const double memory = options_.memory_limit > 0 ? options_.memory_limit : machine_memory_bytes();
   if (memory > 0 && plan.memory_bytes > memory)
-    throw InputError(where, "the scene would need about " + gb(plan.memory_bytes) + " of memory (" + join(plan.memory_items, "; ") + ")" +
-                                ", more than the " + gb(memory) +
-                                (options_.memory_limit > 0 ? " limit (memory_limit in " + config + ")"
-                                                           : " this machine has (a limit can be set with memory_limit in " +
-                                                                 config + ")") +
+    throw InputError(where, "the scene would need about " + gb(plan.memory_bytes) + " of memory (" +
+                                join(plan.memory_items, "; ") + ")" + ", more than the " + gb(memory) +
+                                (options_.memory_limit > 0
+                                     ? " limit (memory_limit in " + config + ")"
+                                     : " this machine has (a limit can be set with memory_limit in " + config + ")") +
                                 "; reduce the particles or the grid");
   const double disk = free_disk_bytes(settings_.output_dir) - options_.disk_reserve;
   if (plan.disk_bytes > disk)
-    throw InputError(where, "the run would write about " + gb(plan.disk_bytes) + " (" + join(plan.disk_items, "; ") + "), more than the " +
-                                gb(std::max(disk, 0.0)) + " free on the disk of '" + settings_.output_dir.string() +
-                                "'" + (options_.disk_reserve > 0 ? " beyond disk_reserve in " + config : "") +
+    throw InputError(where, "the run would write about " + gb(plan.disk_bytes) + " (" + join(plan.disk_items, "; ") +
+                                "), more than the " + gb(std::max(disk, 0.0)) + " free on the disk of '" +
+                                settings_.output_dir.string() + "'" +
+                                (options_.disk_reserve > 0 ? " beyond disk_reserve in " + config : "") +
                                 "; write fewer snapshots (the writer's every / snapshot_every) or fewer fields");
   planned_ = plan;
 }
@@ -126,12 +133,16 @@ void Simulation::check_time_step() {
     if (!limit || !(limit->contact_time > 0)) continue;
     const double max_dt = fraction * limit->contact_time;
     if (dt <= max_dt) continue;
-    const std::string msg = "time step " + number_text(dt) + " s exceeds the limit " + number_text(max_dt) + " s = " +
-                            number_text(fraction) + " x the contact time " + number_text(limit->contact_time) +
-                            " s of " + limit->detail + " in component '" + e.instance + "' (" + e.type + ")";
+    const std::string msg = "time step " + number_text(dt) + " s exceeds the limit " + number_text(max_dt) +
+                            " s = " + number_text(fraction) + " x the contact time " +
+                            number_text(limit->contact_time) + " s of " + limit->detail + " in component '" +
+                            e.instance + "' (" + e.type + ")";
     if (!settings_.allow_large_time_step)
-      throw InputError(time_step_location_, msg + "; lower time_step, or set simulation: allow_large_time_step: true "
-                                                  "to run anyway", "", "time_step");
+      throw InputError(time_step_location_,
+                       msg +
+                           "; lower time_step, or set simulation: allow_large_time_step: true "
+                           "to run anyway",
+                       "", "time_step");
     if (!options_.quiet) std::cerr << "granflow: warning: " << msg << " (allowed by allow_large_time_step)\n";
   }
 }
@@ -143,8 +154,10 @@ void Simulation::update_neighbors() {
     auto& nl = state_.neighbors;
     if (!nl.needs_rebuild(P)) return;
     // Neighbours close in memory: the particles are reordered by cell first.
-    if (settings_.sort_particles) nl.sort_and_build(P, [&](const std::vector<std::uint32_t>& order) { state_.reorder(order, settings_.threads); });
-    else nl.build(P);
+    if (settings_.sort_particles)
+      nl.sort_and_build(P, [&](const std::vector<std::uint32_t>& order) { state_.reorder(order, settings_.threads); });
+    else
+      nl.build(P);
     // Each surviving contact's history moves to its new slot.
     state_.contact_history.carry(nl.first(), nl.second(), nl.size(), P.size(), settings_.threads);
   });
@@ -169,7 +182,8 @@ void Simulation::gas_to_grid() {
                       [&] { couple_particles_to_gas(state_, settings_.threads); });
 }
 void Simulation::gas_to_particles() {
-  scheduler_.run_core("gas coupling: particle forces", Stage::gas_step, [&] { apply_gas_forces(state_, settings_.threads); });
+  scheduler_.run_core("gas coupling: particle forces", Stage::gas_step,
+                      [&] { apply_gas_forces(state_, settings_.threads); });
 }
 
 void Simulation::initial_forces(bool settling) {
@@ -198,8 +212,9 @@ void Simulation::setup_only() {
   scheduler_.run_stage(Stage::setup, ctx, 0);
   if (!state_.gas.active && !state_.gas.boundaries.empty()) {
     const GasBoundary& b = state_.gas.boundaries.front();
-    throw InputError(b.location, "component '" + b.instance + "': a gas boundary on wall " + b.wall +
-                                     " needs a gas solver: add a `gas` component (e.g. compressible_gas) or remove it",
+    throw InputError(b.location,
+                     "component '" + b.instance + "': a gas boundary on wall " + b.wall +
+                         " needs a gas solver: add a `gas` component (e.g. compressible_gas) or remove it",
                      b.instance);
   }
   // Writers fix their columns at their first call, after this.
@@ -260,8 +275,8 @@ void Simulation::check_start_inside_walls() const {
 void Simulation::settle() {
   const auto& cfg = settings_.settle;
   const double ratio = cfg.max_time / settings_.time_step;  // (a whole number of steps when it is one, up to round-off)
-  const auto max_steps = static_cast<std::int64_t>(std::fabs(ratio - std::round(ratio)) < 1e-9 * ratio ? std::round(ratio)
-                                                                                                       : std::ceil(ratio));
+  const auto max_steps = static_cast<std::int64_t>(
+      std::fabs(ratio - std::round(ratio)) < 1e-9 * ratio ? std::round(ratio) : std::ceil(ratio));
   auto fastest = [&] {
     const Vec3* v = state_.particles.velocity();
     double m = 0;
@@ -381,18 +396,20 @@ fs::path Simulation::run() {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
   char perf[256];
-  std::snprintf(perf, sizeof perf,
-                "performance: %zu particles x %lld steps in %.3f s (step loop) = %.4g particle-steps/s on %d thread%s; "
-                "%lld neighbour-list builds\n",
-                state_.particles.size(), static_cast<long long>(settings_.steps - first_step), loop,
-                loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps - first_step) / loop : 0.0,
-                settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()));
+  std::snprintf(
+      perf, sizeof perf,
+      "performance: %zu particles x %lld steps in %.3f s (step loop) = %.4g particle-steps/s on %d thread%s; "
+      "%lld neighbour-list builds\n",
+      state_.particles.size(), static_cast<long long>(settings_.steps - first_step), loop,
+      loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps - first_step) / loop
+               : 0.0,
+      settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()));
   std::ofstream f(settings_.output_file("timing.txt"));
   scheduler_.write_timing_table(f, wall);
   f << "\n" << settle_summary_ << perf;
   if (!options_.quiet) {
-    std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size()
-              << " particles, " << wall << " s wall):\n";
+    std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size() << " particles, "
+              << wall << " s wall):\n";
     scheduler_.write_timing_table(std::cout, wall);
   }
   std::cout << perf;

@@ -107,7 +107,8 @@ CheckpointData Simulation::capture() {
   std::vector<double> wp, wn, wv;
   for (const auto& wall : state_.walls) {
     wall_names.push_back(wall.name);
-    for (int c = 0; c < 3; ++c) wp.push_back(wall.point[c]), wn.push_back(wall.normal[c]), wv.push_back(wall.velocity[c]);
+    for (int c = 0; c < 3; ++c)
+      wp.push_back(wall.point[c]), wn.push_back(wall.normal[c]), wv.push_back(wall.velocity[c]);
   }
   w.put("walls/names", joined(wall_names));
   w.put("walls/point", wp, 3);
@@ -252,8 +253,8 @@ void Simulation::restore(const fs::path& file) {
       while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
       const std::string was = i < a.size() ? "'" + a[i] + "'" : "nothing (its scene ends there)";
       const std::string now = i < b.size() ? "'" + b[i] + "'" : "nothing (it ends there)";
-      throw InputError(where, "the checkpoint was written for another scene (" +
-                                  core.text("provenance/scenario_file") + "): line " + std::to_string(i + 1) +
+      throw InputError(where, "the checkpoint was written for another scene (" + core.text("provenance/scenario_file") +
+                                  "): line " + std::to_string(i + 1) +
                                   " of the resolved scene (as in scenario.resolved.yaml) differs: the checkpoint has " +
                                   was + ", " + info.scenario_file + " has " + now +
                                   "; restart with the scene that wrote it, unchanged");
@@ -262,8 +263,7 @@ void Simulation::restore(const fs::path& file) {
   if (core.text("provenance/plugins") != plugin_list(info))
     throw InputError(where, "the checkpoint was written with other plugins or plugin versions (" +
                                 one_line(core.text("provenance/plugins")) + ") than this run loads (" +
-                                one_line(plugin_list(info)) +
-                                "); restart with the plugins that wrote it");
+                                one_line(plugin_list(info)) + "); restart with the plugins that wrote it");
   const auto& entries = scheduler_.entries();
   {
     std::vector<std::string> inst;
@@ -284,8 +284,10 @@ void Simulation::restore(const fs::path& file) {
                                   "' to continue in does not exist; give the run's folder with --output DIR");
     settings_.output = std::make_shared<OutputFolder>(settings_.output_dir, true, where);
     // A run continues only a run's own folder (tests restoring by hand need none).
-    if (continuing_run_) settings_.output->continue_run();
-    else settings_.output->read_marker();
+    if (continuing_run_)
+      settings_.output->continue_run();
+    else
+      settings_.output->read_marker();
   }
   settings_.run_info.start_time = core.text("provenance/start_time");  // the run's, as its files record
 
@@ -304,8 +306,9 @@ void Simulation::restore(const fs::path& file) {
     state_.diagnostics.close_declarations();
   }
   if (state_.particles.size() != 0)
-    throw RunError("restart: a component added particles at setup although the state comes from the checkpoint; an "
-                   "insertion component must record that it has inserted (Component::save/load)");
+    throw RunError(
+        "restart: a component added particles at setup although the state comes from the checkpoint; an "
+        "insertion component must record that it has inserted (Component::save/load)");
 
   step_ = core.integer("clock/step");
   time_ = core.number("clock/time");
@@ -365,7 +368,8 @@ void Simulation::restore(const fs::path& file) {
 
   {
     const auto names = lines(core.text("walls/names"));
-    const auto &wp = core.numbers("walls/point"), &wn = core.numbers("walls/normal"), &wv = core.numbers("walls/velocity");
+    const auto &wp = core.numbers("walls/point"), &wn = core.numbers("walls/normal"),
+               &wv = core.numbers("walls/velocity");
     if (wp.size() != 3 * names.size() || wn.size() != wp.size() || wv.size() != wp.size())
       throw core.error("the walls' arrays have the wrong length");
     // The boundaries made the walls at setup and move them by index.
@@ -400,7 +404,8 @@ void Simulation::restore(const fs::path& file) {
   }
   {
     const auto& a = core.numbers("species_acceleration");
-    if (a.size() != 3 * state_.species_acceleration.size()) throw core.error("'species_acceleration' has the wrong length");
+    if (a.size() != 3 * state_.species_acceleration.size())
+      throw core.error("'species_acceleration' has the wrong length");
     for (std::size_t s = 0; s < state_.species_acceleration.size(); ++s)
       state_.species_acceleration[s] = Vec3(a[3 * s], a[3 * s + 1], a[3 * s + 2]);
   }
@@ -411,7 +416,8 @@ void Simulation::restore(const fs::path& file) {
     state_.gas.force.clear();
   }
   if (state_.grid.has_value() != core.has("grid/names"))
-    throw core.error(state_.grid ? "this scene has a gas grid and the checkpoint none" : "the checkpoint has a gas grid and this scene none");
+    throw core.error(state_.grid ? "this scene has a gas grid and the checkpoint none"
+                                 : "the checkpoint has a gas grid and this scene none");
   if (state_.grid) {
     GridFields& g = *state_.grid;
     if (lines(core.text("grid/names")) != g.names())
@@ -445,8 +451,10 @@ void Simulation::restore(const fs::path& file) {
       throw core.error("the contact history's arrays have inconsistent lengths");
     // The contact laws write the width they set up; the carry indexes by particle.
     if (width != state_.contact_history.width())
-      throw core.error("the contact history holds " + std::to_string(width) + " values per contact, this scene's "
-                       "contact laws " + std::to_string(state_.contact_history.width()));
+      throw core.error("the contact history holds " + std::to_string(width) +
+                       " values per contact, this scene's "
+                       "contact laws " +
+                       std::to_string(state_.contact_history.width()));
     for (std::size_t k = 0; k < first.size(); ++k)
       if (first[k] >= n || second[k] >= n) throw core.error("a contact history pair names no particle");
     state_.contact_history.restore(static_cast<int>(width), std::move(first), std::move(second), std::move(values),
@@ -480,8 +488,10 @@ void Simulation::restore(const fs::path& file) {
         throw core.error("vector diagnostic '" + vnames[k] + "' is not this scene's (name or length)");
       if (!counted(vc[k]))
         throw core.error("vector diagnostic '" + vnames[k] + "' has a count of " + std::to_string(vc[k]));
-      d.restore_vector(k, vt[k], std::vector<double>(vv.begin() + static_cast<std::ptrdiff_t>(at),
-                                                     vv.begin() + static_cast<std::ptrdiff_t>(at + len)), vc[k]);
+      d.restore_vector(k, vt[k],
+                       std::vector<double>(vv.begin() + static_cast<std::ptrdiff_t>(at),
+                                           vv.begin() + static_cast<std::ptrdiff_t>(at + len)),
+                       vc[k]);
       at += len;
     }
   }

@@ -4,16 +4,26 @@ namespace granflow {
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::setup: return "setup";
-    case Stage::initial_integrate: return "initial_integrate";
-    case Stage::pre_force: return "pre_force";
-    case Stage::force: return "force";
-    case Stage::post_force: return "post_force";
-    case Stage::integrate: return "integrate";
-    case Stage::gas_step: return "gas_step";
-    case Stage::post_step: return "post_step";
-    case Stage::output: return "output";
-    case Stage::finish: return "finish";
+    case Stage::setup:
+      return "setup";
+    case Stage::initial_integrate:
+      return "initial_integrate";
+    case Stage::pre_force:
+      return "pre_force";
+    case Stage::force:
+      return "force";
+    case Stage::post_force:
+      return "post_force";
+    case Stage::integrate:
+      return "integrate";
+    case Stage::gas_step:
+      return "gas_step";
+    case Stage::post_step:
+      return "post_step";
+    case Stage::output:
+      return "output";
+    case Stage::finish:
+      return "finish";
   }
   return "?";
 }

@@ -44,11 +44,16 @@ ParticleArrays::ParticleArrays() = default;
 ParticleArrays::~ParticleArrays() { std::free(pool_); }
 
 std::vector<ParticleArrays::Field> ParticleArrays::fields() {
-  return {{reinterpret_cast<void**>(&pos_), sizeof(Vec3)},     {reinterpret_cast<void**>(&vel_), sizeof(Vec3)},
-          {reinterpret_cast<void**>(&omega_), sizeof(Vec3)},   {reinterpret_cast<void**>(&force_), sizeof(Vec3)},
-          {reinterpret_cast<void**>(&torque_), sizeof(Vec3)},  {reinterpret_cast<void**>(&radius_), sizeof(double)},
-          {reinterpret_cast<void**>(&m_grav_), sizeof(double)}, {reinterpret_cast<void**>(&m_coll_), sizeof(double)},
-          {reinterpret_cast<void**>(&m_gas_), sizeof(double)},  {reinterpret_cast<void**>(&inertia_), sizeof(double)},
+  return {{reinterpret_cast<void**>(&pos_), sizeof(Vec3)},
+          {reinterpret_cast<void**>(&vel_), sizeof(Vec3)},
+          {reinterpret_cast<void**>(&omega_), sizeof(Vec3)},
+          {reinterpret_cast<void**>(&force_), sizeof(Vec3)},
+          {reinterpret_cast<void**>(&torque_), sizeof(Vec3)},
+          {reinterpret_cast<void**>(&radius_), sizeof(double)},
+          {reinterpret_cast<void**>(&m_grav_), sizeof(double)},
+          {reinterpret_cast<void**>(&m_coll_), sizeof(double)},
+          {reinterpret_cast<void**>(&m_gas_), sizeof(double)},
+          {reinterpret_cast<void**>(&inertia_), sizeof(double)},
           {reinterpret_cast<void**>(&species_), sizeof(std::int32_t)},
           {reinterpret_cast<void**>(&id_), sizeof(std::int64_t)}};
 }
@@ -91,8 +96,7 @@ void ParticleArrays::reserve(std::size_t n) {
 void ParticleArrays::resize(std::size_t n) {
   if (n > capacity_ || !pool_) reallocate(std::max(n, capacity_ + capacity_ / 2));
   if (n > n_) {
-    for (auto& f : fields())
-      std::memset(static_cast<unsigned char*>(*f.ptr) + f.elem * n_, 0, f.elem * (n - n_));
+    for (auto& f : fields()) std::memset(static_cast<unsigned char*>(*f.ptr) + f.elem * n_, 0, f.elem * (n - n_));
   }
   n_ = n;
 }
@@ -127,9 +131,12 @@ void ParticleArrays::permute(const std::vector<std::uint32_t>& order, int thread
     const std::size_t lo = nb == 1 ? 0 : static_cast<std::size_t>(b), hi = nb == 1 ? fs.size() : lo + 1;
     for (std::size_t k = lo; k < hi; ++k) {
       const auto& f = fs[k];
-      if (f.elem == sizeof(Triple)) gather<Triple>(*f.ptr, tmp, order);
-      else if (f.elem == sizeof(std::uint64_t)) gather<std::uint64_t>(*f.ptr, tmp, order);  // doubles, ids: bits
-      else gather<std::int32_t>(*f.ptr, tmp, order);
+      if (f.elem == sizeof(Triple))
+        gather<Triple>(*f.ptr, tmp, order);
+      else if (f.elem == sizeof(std::uint64_t))
+        gather<std::uint64_t>(*f.ptr, tmp, order);  // doubles, ids: bits
+      else
+        gather<std::int32_t>(*f.ptr, tmp, order);
     }
   });
 }
@@ -189,7 +196,8 @@ void State::reorder(const std::vector<std::uint32_t>& order, int threads) {
         }
       for (std::size_t i = 0; i < n; ++i)
         if (wall_contacts[i]) std::fill_n(wall_history.data() + i * row, row, 0.0);
-      for (std::size_t q = 0; q < to.size(); ++q) std::copy_n(moved.data() + q * row, row, wall_history.data() + to[q] * row);
+      for (std::size_t q = 0; q < to.size(); ++q)
+        std::copy_n(moved.data() + q * row, row, wall_history.data() + to[q] * row);
     }
     wall_contacts.swap(m);
   } else if (rows) {  // no contact bits: move every row
@@ -371,7 +379,8 @@ int GridFields::add(const std::string& name, int components) {
       throw std::logic_error("grid field '" + name + "' exists with another component count");
     return f;
   }
-  fields_.push_back({name, components, std::vector<double>(spec_.cell_count() * static_cast<std::size_t>(components), 0.0)});
+  fields_.push_back(
+      {name, components, std::vector<double>(spec_.cell_count() * static_cast<std::size_t>(components), 0.0)});
   return static_cast<int>(fields_.size()) - 1;
 }
 int GridFields::find(const std::string& name) const {

@@ -26,12 +26,12 @@ Unit unit_of(double f, int L, int M, int T, int K = 0) { return Unit{f, Dimensio
 
 const std::map<std::string, Unit, std::less<>>& symbols() {
   static const std::map<std::string, Unit, std::less<>> table{
-      {"m", unit_of(1, 1, 0, 0)},      {"g", unit_of(1e-3, 0, 1, 0)},   {"s", unit_of(1, 0, 0, 1)},
-      {"K", unit_of(1, 0, 0, 0, 1)},   {"Hz", unit_of(1, 0, 0, -1)},    {"N", unit_of(1, 1, 1, -2)},
-      {"Pa", unit_of(1, -1, 1, -2)},   {"J", unit_of(1, 2, 1, -2)},     {"W", unit_of(1, 2, 1, -3)},
+      {"m", unit_of(1, 1, 0, 0)},       {"g", unit_of(1e-3, 0, 1, 0)},       {"s", unit_of(1, 0, 0, 1)},
+      {"K", unit_of(1, 0, 0, 0, 1)},    {"Hz", unit_of(1, 0, 0, -1)},        {"N", unit_of(1, 1, 1, -2)},
+      {"Pa", unit_of(1, -1, 1, -2)},    {"J", unit_of(1, 2, 1, -2)},         {"W", unit_of(1, 2, 1, -3)},
       {"bar", unit_of(1e5, -1, 1, -2)}, {"atm", unit_of(101325, -1, 1, -2)}, {"min", unit_of(60, 0, 0, 1)},
-      {"h", unit_of(3600, 0, 0, 1)},   {"rad", unit_of(1, 0, 0, 0)},    {"deg", unit_of(M_PI / 180, 0, 0, 0)},
-      {"%", unit_of(0.01, 0, 0, 0)},   {"L", unit_of(1e-3, 3, 0, 0)},   {"1", unit_of(1, 0, 0, 0)},
+      {"h", unit_of(3600, 0, 0, 1)},    {"rad", unit_of(1, 0, 0, 0)},        {"deg", unit_of(M_PI / 180, 0, 0, 0)},
+      {"%", unit_of(0.01, 0, 0, 0)},    {"L", unit_of(1e-3, 3, 0, 0)},       {"1", unit_of(1, 0, 0, 0)},
   };
   return table;
 }
@@ -39,7 +39,7 @@ const std::map<std::string, Unit, std::less<>>& symbols() {
 const std::map<std::string, double, std::less<>>& prefixes() {
   static const std::map<std::string, double, std::less<>> table{
       {"p", 1e-12}, {"n", 1e-9}, {"u", 1e-6}, {"\xC2\xB5", 1e-6}, {"\xCE\xBC", 1e-6},
-      {"m", 1e-3},  {"c", 1e-2}, {"k", 1e3},  {"M", 1e6},          {"G", 1e9}};
+      {"m", 1e-3},  {"c", 1e-2}, {"k", 1e3},  {"M", 1e6},         {"G", 1e9}};
   return table;
 }
 
@@ -52,8 +52,8 @@ bool lookup_symbol(std::string_view sym, Unit& out) {
   for (const auto& [p, f] : prefixes()) {
     if (sym.size() > p.size() && sym.substr(0, p.size()) == p) {
       auto it = t.find(sym.substr(p.size()));
-      if (it != t.end() && it->first != "1" && it->first != "%" && it->first != "deg" &&
-          it->first != "min" && it->first != "h") {
+      if (it != t.end() && it->first != "1" && it->first != "%" && it->first != "deg" && it->first != "min" &&
+          it->first != "h") {
         out = it->second;
         out.factor *= f;
         return true;
@@ -87,8 +87,7 @@ Unit parse_unit(std::string_view text) {
     }
     // A symbol: letters, the micro sign, '%' or the number 1.
     std::size_t start = i;
-    while (i < text.size() && text[i] != ' ' && text[i] != '\t' && text[i] != '*' && text[i] != '/' &&
-           text[i] != '^')
+    while (i < text.size() && text[i] != ' ' && text[i] != '\t' && text[i] != '*' && text[i] != '/' && text[i] != '^')
       ++i;
     std::string_view sym = text.substr(start, i - start);
     int power = 1;

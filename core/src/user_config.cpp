@@ -23,10 +23,14 @@ const ParamSchema& user_config_schema() {
     ParamSchema p("The user's settings (not a scene's): trusted plugin folders and resource limits.");
     p.list("plugin_paths", ParamType::String)
         .describe("trusted plugin folders, relative to this file; `~/` is the home folder");
-    p.number("memory_limit").default_number(0).at_least(0).describe(
-        "bytes of memory a scene may plan to use (0: the machine's physical memory)");
-    p.number("disk_reserve").default_number(0).at_least(0).describe(
-        "bytes a run must leave free on the disk of its output folder");
+    p.number("memory_limit")
+        .default_number(0)
+        .at_least(0)
+        .describe("bytes of memory a scene may plan to use (0: the machine's physical memory)");
+    p.number("disk_reserve")
+        .default_number(0)
+        .at_least(0)
+        .describe("bytes a run must leave free on the disk of its output folder");
     return p;
   }();
   return s;

@@ -28,10 +28,14 @@ YNode* YNode::find(std::string_view key) {
 
 std::string YNode::kind_name() const {
   switch (kind) {
-    case Kind::Null: return "empty";
-    case Kind::Scalar: return "a single value";
-    case Kind::Sequence: return "a list";
-    case Kind::Map: return "a map";
+    case Kind::Null:
+      return "empty";
+    case Kind::Scalar:
+      return "a single value";
+    case Kind::Sequence:
+      return "a list";
+    case Kind::Map:
+      return "a map";
   }
   return "?";
 }
@@ -52,14 +56,13 @@ struct Converter {
 
   YNode convert(const YAML::Node& n) {
     if (++nodes > kMaxScenarioNodes)
-      throw InputError(loc_of(n.Mark(), file),
-                       "document too large: more than " + std::to_string(kMaxScenarioNodes) +
-                           " values (after expanding aliases)");
+      throw InputError(loc_of(n.Mark(), file), "document too large: more than " + std::to_string(kMaxScenarioNodes) +
+                                                   " values (after expanding aliases)");
     YNode out;
     out.location = loc_of(n.Mark(), file);
     const std::string& tag = n.Tag();
-    if (!tag.empty() && tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str" &&
-        tag != "tag:yaml.org,2002:map" && tag != "tag:yaml.org,2002:seq")
+    if (!tag.empty() && tag != "?" && tag != "!" && tag != "tag:yaml.org,2002:str" && tag != "tag:yaml.org,2002:map" &&
+        tag != "tag:yaml.org,2002:seq")
       throw InputError(out.location, "YAML tag '" + tag + "' is not supported in scenarios");
     switch (n.Type()) {
       case YAML::NodeType::Undefined:
@@ -80,8 +83,9 @@ struct Converter {
         for (const auto& kv : n) {
           SourceLocation kl = loc_of(kv.first.Mark(), file);
           if (!kv.first.IsScalar())
-            throw InputError(kl, "map keys must be plain names, not " +
-                                     std::string(kv.first.IsMap() ? "a map" : kv.first.IsSequence() ? "a list" : "empty"));
+            throw InputError(kl, "map keys must be plain names, not " + std::string(kv.first.IsMap()        ? "a map"
+                                                                                    : kv.first.IsSequence() ? "a list"
+                                                                                                            : "empty"));
           const std::string& key = kv.first.Scalar();
           if (!seen.insert(key).second)
             throw InputError(kl, "duplicate key '" + key + "' (each key may appear once in a map)");
@@ -138,7 +142,8 @@ bool has_second_document(const std::string& text) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     std::string_view line(text.data() + pos, end - pos);
-    const bool marker = line.starts_with("---") && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    const bool marker =
+        line.starts_with("---") && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
     if (marker && content) return true;
     std::size_t first = line.find_first_not_of(" \t\r");
     if (!marker && first != std::string_view::npos && line[first] != '#' && line[first] != '%') content = true;
@@ -164,9 +169,11 @@ YNode parse_yaml_text(const std::string& text, const std::string& file_name) {
     parser.HandleNextDocument(first);
     if (parser.HandleNextDocument(rest)) {
       if (has_second_document(text))
-        throw InputError(SourceLocation{file_name, 0, 0}, "holds more than one YAML document ('---'); a scenario is one document");
-      throw InputError(loc_of(rest.mark, file_name), "malformed YAML: the parser stopped here and could not read the rest "
-                                                     "(check for a stray ',', ']' or '}')");
+        throw InputError(SourceLocation{file_name, 0, 0},
+                         "holds more than one YAML document ('---'); a scenario is one document");
+      throw InputError(loc_of(rest.mark, file_name),
+                       "malformed YAML: the parser stopped here and could not read the rest "
+                       "(check for a stray ',', ']' or '}')");
     }
   } catch (const YAML::Exception& e) {
     throw InputError(loc_of(e.mark, file_name), "malformed YAML: " + e.msg);
@@ -183,8 +190,7 @@ YNode parse_yaml_file(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
   auto st = fs::status(path, ec);
-  if (ec || !fs::exists(st))
-    throw InputError(SourceLocation{name, 0, 0}, "cannot read scenario file: no such file");
+  if (ec || !fs::exists(st)) throw InputError(SourceLocation{name, 0, 0}, "cannot read scenario file: no such file");
   if (!fs::is_regular_file(st))
     throw InputError(SourceLocation{name, 0, 0}, "cannot read scenario file: not a regular file");
   // Read at most the limit plus one byte whatever size the file claims
@@ -205,8 +211,12 @@ YNode parse_yaml_file(const fs::path& path) {
 namespace {
 void emit(YAML::Emitter& out, const YNode& n) {
   switch (n.kind) {
-    case YNode::Kind::Null: out << YAML::Null; break;
-    case YNode::Kind::Scalar: out << n.scalar; break;
+    case YNode::Kind::Null:
+      out << YAML::Null;
+      break;
+    case YNode::Kind::Scalar:
+      out << n.scalar;
+      break;
     case YNode::Kind::Sequence:
       out << YAML::BeginSeq;
       for (const auto& i : n.items) emit(out, i);

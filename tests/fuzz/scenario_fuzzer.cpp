@@ -32,7 +32,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ResolvedScenario r = resolve_scenario(sc, registry, loader);
     Simulation sim(sc, std::move(r));
   } catch (const InputError&) {
-  } catch (const PluginError&) {
-  }
+  } catch (const PluginError&) {}
   return 0;
 }

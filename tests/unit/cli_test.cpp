@@ -82,7 +82,8 @@ TEST(Cli, UnreadableScenarioFiles) {
     CliResult t = run_cli(std::string("run --threads ") + bad + " scene.yaml", d.path());
     EXPECT_EQ(t.status, 2) << bad;
     EXPECT_NE(t.err.find("--threads needs a whole number from 0 (all cores) to 1024, got '" + std::string(bad) + "'"),
-              std::string::npos) << t.err;
+              std::string::npos)
+        << t.err;
   }
 }
 
@@ -119,7 +120,8 @@ TEST(Cli, ASecondRunDoesNotClobberTheFirst) {
   const auto stamp = fs::last_write_time(d.path() / "out/series.csv");
   CliResult second = run_cli("run --quiet --output out '" + scene + "'", d.path());
   expect_clean_failure(second, "clobber");
-  EXPECT_NE(second.err.find("already holds files (an earlier run?); nothing was written"), std::string::npos) << second.err;
+  EXPECT_NE(second.err.find("already holds files (an earlier run?); nothing was written"), std::string::npos)
+      << second.err;
   EXPECT_EQ(gftest::read_file(d.path() / "out/series.csv"), series);
   EXPECT_EQ(fs::last_write_time(d.path() / "out/series.csv"), stamp);
   CliResult third = run_cli("run --quiet --overwrite --output out '" + scene + "'", d.path());
@@ -133,7 +135,8 @@ TEST(Cli, RunPrintsTimingTableAndSavesIt) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("where the time went (5000 steps, 4000 particles"), std::string::npos) << r.out;
   const std::string t = gftest::read_file(d.path() / "o/timing.txt");
-  EXPECT_NE(t.find("integrator             velocity_verlet      initial_integrate        5000"), std::string::npos) << t;
+  EXPECT_NE(t.find("integrator             velocity_verlet      initial_integrate        5000"), std::string::npos)
+      << t;
   EXPECT_NE(gftest::read_file(d.path() / "o/scenario.resolved.yaml").find("velocity_verlet"), std::string::npos);
 }
 
@@ -151,12 +154,16 @@ TEST(Cli, ExampleScenesValidate) {
 TEST(Cli, PluginsAndDescribeListWhatIsInstalled) {
   CliResult p = run_cli("plugins");
   ASSERT_EQ(p.status, 0) << p.err;
-  EXPECT_NE(p.out.find("velocity_verlet 1.0.0  (API " + std::to_string(granflow::kPluginApiVersion) + ", "), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("velocity_verlet 1.0.0  (API " + std::to_string(granflow::kPluginApiVersion) + ", "),
+            std::string::npos)
+      << p.out;
   EXPECT_NE(p.out.find("    gravity  [force]"), std::string::npos) << p.out;
   CliResult d = run_cli("describe lattice");
   ASSERT_EQ(d.status, 0) << d.err;
-  EXPECT_NE(d.out.find("  count : integer\n      number of particles\n      default: required   allowed: [1, 100000000]"),
-            std::string::npos) << d.out;
+  EXPECT_NE(
+      d.out.find("  count : integer\n      number of particles\n      default: required   allowed: [1, 100000000]"),
+      std::string::npos)
+      << d.out;
   CliResult bad = run_cli("describe latice");
   expect_clean_failure(bad, "describe");
   EXPECT_NE(bad.err.find("did you mean 'lattice'?"), std::string::npos) << bad.err;
@@ -166,9 +173,8 @@ TEST(Cli, ScenarioReferenceInDocsIsCurrent) {
   CliResult r = run_cli("reference");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string committed = gftest::read_file(gftest::source_dir() / "docs/scenario-reference.md");
-  EXPECT_TRUE(r.out == committed)
-      << "docs/scenario-reference.md is stale: regenerate it with "
-         "build/bin/granflow reference --output docs/scenario-reference.md";
+  EXPECT_TRUE(r.out == committed) << "docs/scenario-reference.md is stale: regenerate it with "
+                                     "build/bin/granflow reference --output docs/scenario-reference.md";
 }
 
 TEST(Cli, TimeStepGuardCanBeOverriddenExplicitlyAndThenWarns) {
@@ -194,7 +200,8 @@ TEST(Cli, ProgressLinesArePlainWhenNotATerminalAndOffWhenQuiet) {
   CliResult bad = run_cli("run --output b '" + scene + "'", d.path());
   ::unsetenv("GRANFLOW_PROGRESS_INTERVAL");
   ASSERT_EQ(r.status, 0) << r.err;
-  const std::regex line(R"(progress: t = [0-9.e+-]+ s of 0\.5 s \([0-9.]+%\), [0-9.e+]+ particle-steps/s, [0-9]+:[0-9]{2}:[0-9]{2} left\n)");
+  const std::regex line(
+      R"(progress: t = [0-9.e+-]+ s of 0\.5 s \([0-9.]+%\), [0-9.e+]+ particle-steps/s, [0-9]+:[0-9]{2}:[0-9]{2} left\n)");
   const auto n = std::distance(std::sregex_iterator(r.err.begin(), r.err.end(), line), std::sregex_iterator());
   EXPECT_GE(n, 2) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no carriage returns in a log";

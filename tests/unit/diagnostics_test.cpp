@@ -69,14 +69,15 @@ TEST(Diagnostics, VectorSeriesHaveAFixedLengthAndShareTheNames) {
 // column without knowing the watchdog: the channel is what joins them.
 TEST(Diagnostics, PublishedSeriesLandInTheCsvSeries) {
   gftest::TempDir d;
-  auto b = gftest::build(
-      "simulation: {time_step: 1e-3 s, end_time: 0.01 s, output: '" + (d.path() / "out").string() + "'}\n"
-      "species: {glass: {density: 2525 kg/m^3}}\n"
-      "components:\n"
-      "  p: {type: particle_list, particles: [{species: glass, radius: 1 mm, position: [0, 0, 0], velocity: [2 m/s, 0, 0]}]}\n"
-      "  integrator: {type: velocity_verlet}\n"
-      "  dog: {type: watchdog, every: 5}\n"
-      "  series: {type: scalar_series, every: 5}\n");
+  auto b = gftest::build("simulation: {time_step: 1e-3 s, end_time: 0.01 s, output: '" + (d.path() / "out").string() +
+                         "'}\n"
+                         "species: {glass: {density: 2525 kg/m^3}}\n"
+                         "components:\n"
+                         "  p: {type: particle_list, particles: [{species: glass, radius: 1 mm, position: [0, 0, 0], "
+                         "velocity: [2 m/s, 0, 0]}]}\n"
+                         "  integrator: {type: velocity_verlet}\n"
+                         "  dog: {type: watchdog, every: 5}\n"
+                         "  series: {type: scalar_series, every: 5}\n");
   b->sim->run();
   const std::string csv = gftest::read_file(d.path() / "out/series.csv");
   std::istringstream lines(csv);
@@ -95,10 +96,11 @@ TEST(Diagnostics, PublishedSeriesLandInTheCsvSeries) {
 
 TEST(Provenance, TheRunKnowsItsSceneSeedPluginsBuildAndStart) {
   gftest::TempDir d;
-  auto b = gftest::build(
-      "simulation: {time_step: 1e-3 s, end_time: 0.002 s, seed: 77, output: '" + (d.path() / "out").string() + "'}\n"
-      "species: {glass: {density: 2525 kg/m^3}}\n"
-      "components:\n  g: {type: gravity}\n  integrator: {type: symplectic_euler}\n");
+  auto b = gftest::build("simulation: {time_step: 1e-3 s, end_time: 0.002 s, seed: 77, output: '" +
+                         (d.path() / "out").string() +
+                         "'}\n"
+                         "species: {glass: {density: 2525 kg/m^3}}\n"
+                         "components:\n  g: {type: gravity}\n  integrator: {type: symplectic_euler}\n");
   const RunInfo& info = b->sim->settings().run_info;
   EXPECT_EQ(info.seed, 77u);
   EXPECT_EQ(info.build_id, build_id());

@@ -127,7 +127,8 @@ std::pair<int, std::string> check_xdmf(const fs::path& xmf) {
 
 // Three particles thrown from different places; nothing but gravity.
 std::string free_flight(const fs::path& out, const std::string& writer, const std::string& end = "0.1 s") {
-  return "simulation: {time_step: 1e-3 s, end_time: " + end + ", seed: 1234, output: '" + out.string() + "'}\n"
+  return "simulation: {time_step: 1e-3 s, end_time: " + end + ", seed: 1234, output: '" + out.string() +
+         "'}\n"
          "species: {glass: {density: 2525 kg/m^3}, bronze: {density: 8900 kg/m^3}}\n"
          "components:\n"
          "  gravity: {type: gravity, g: [0, 0, -9.81 m/s^2]}\n"
@@ -208,7 +209,8 @@ TEST(Hdf5Output, RootAttributesCarryTheProvenance) {
   EXPECT_EQ(attr_string(f.id, "/", "scenario_file"), info.scenario_file);
   EXPECT_EQ(attr_double(f.id, "/", "time_step"), 1e-3);
   const auto plugins = attr_strings(f.id, "/", "plugins");
-  for (const char* p : {"gravity 1.0.0", "velocity_verlet 1.0.0", "particle_list 1.0.0", "watchdog 1.0.0", "hdf5 1.0.0"})
+  for (const char* p :
+       {"gravity 1.0.0", "velocity_verlet 1.0.0", "particle_list 1.0.0", "watchdog 1.0.0", "hdf5 1.0.0"})
     EXPECT_NE(std::find(plugins.begin(), plugins.end(), p), plugins.end()) << p << " in " << join(plugins);
   // The species table: names by index, densities.
   hid_t d2 = H5Dopen2(f.id, "/species/names", H5P_DEFAULT);
@@ -342,7 +344,8 @@ namespace {
 
 // 2000 particles: one snapshot is about 180 KB.
 std::string cloud_scene(const fs::path& out) {
-  return "simulation: {time_step: 1e-4 s, end_time: 0.1 s, output: '" + out.string() + "'}\n"
+  return "simulation: {time_step: 1e-4 s, end_time: 0.1 s, output: '" + out.string() +
+         "'}\n"
          "species: {glass: {density: 2525 kg/m^3}}\n"
          "components:\n"
          "  gravity: {type: gravity}\n"
@@ -436,8 +439,9 @@ TEST(Hdf5Output, VectorDiagnosticsAreTwoDimensionalSeries) {
   gftest::TempDir d;
   // The segregation analysis (listed before the writer, so it fills the t0 row too) publishes
   // one profile per species, 4 bins each.
-  auto b = gftest::build(free_flight(d.path() / "out", "  seg: {type: segregation, every: 25, bins: 4}\n"
-                                                       "  h5: {type: hdf5, every: 25}\n"));
+  auto b = gftest::build(free_flight(d.path() / "out",
+                                     "  seg: {type: segregation, every: 25, bins: 4}\n"
+                                     "  h5: {type: hdf5, every: 25}\n"));
   b->sim->run();
   File f(d.path() / "out/particles.h5");
   ASSERT_GE(f.id, 0);

@@ -15,7 +15,9 @@ std::string scene(const std::string& file) {
   return "simulation: {time_step: 1e-6, end_time: 1e-6}\n"
          "species: {bronze: {density: 8900}, glass: {density: 2525}}\n"
          "components:\n"
-         "  bed: {type: lammps_data, file: " + file + ", species: [bronze, glass], velocity: [0, 0, 0.5]}\n"
+         "  bed: {type: lammps_data, file: " +
+         file +
+         ", species: [bronze, glass], velocity: [0, 0, 0.5]}\n"
          "  integrator: {type: velocity_verlet}\n";
 }
 }  // namespace
@@ -30,7 +32,7 @@ TEST(LammpsData, ReadsSphereAtomsInIdOrderRelativeToTheScenario) {
   EXPECT_EQ(P.species()[0], 0);  // id 2, type 1 = bronze
   EXPECT_DOUBLE_EQ(P.radius()[0], 1e-4);
   EXPECT_EQ(P.position()[1], Vec3(0.7, 0.8, 0.9));  // id 5
-  EXPECT_EQ(P.velocity()[1], Vec3(1, 2, 3.5));       // file velocity + offset
+  EXPECT_EQ(P.velocity()[1], Vec3(1, 2, 3.5));      // file velocity + offset
   EXPECT_DOUBLE_EQ(P.angular_velocity()[1].z(), 9);
   EXPECT_EQ(P.velocity()[2], Vec3(0, 0, 0.5));
 }
@@ -44,8 +46,10 @@ TEST(LammpsData, DensityMismatchAndBrokenFilesAreErrors) {
     gftest::build(scene("bad.data"), d.path());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.data line 13: density 8000 for type 1 but species 'bronze' has 8900 kg/m^3"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("bad.data line 13: density 8000 for type 1 but species 'bronze' has 8900 kg/m^3"),
+        std::string::npos)
+        << e.what();
   }
   std::string missing = kData;
   missing.erase(missing.find("5 2 3e-4"), std::string("5 2 3e-4 2525 0.7 0.8 0.9\n").size());
@@ -76,12 +80,14 @@ TEST(LammpsData, AtomCountsTheFileCannotHoldOrThatAreNotWholeNumbersAreRefused) 
   std::string e = refused("1000000000000");
   EXPECT_NE(e.find("bed.data line 3: the header declares 1000000000000 atoms, but this file of " + size +
                    " bytes has room for at most "),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("atom lines ('id type diameter density x y z', at least 14 bytes each)"), std::string::npos) << e;
   for (const char* bad : {"99999999999999999999", "-3", "3e0", "3.5"}) {
     e = refused(bad);
     EXPECT_NE(e.find("bed.data line 3: '" + std::string(bad) + " atoms': the atom count must be a whole number >= 0"),
-              std::string::npos) << bad << ": " << e;
+              std::string::npos)
+        << bad << ": " << e;
   }
   EXPECT_EQ(refused("3"), "accepted");
 }

@@ -61,21 +61,28 @@ TEST(Parameters, FillsDefaultsAndConvertsUnits) {
 
 TEST(Parameters, UnknownKeySuggestsTheClosestAndNamesTheLine) {
   std::string e = error_of("stiffness: 20\nfricton: 0.3\n");
-  EXPECT_EQ(e, "scene.yaml:2:1: unknown key 'fricton' in component 'lsd' (linear_spring_dashpot): did you mean 'friction'?");
+  EXPECT_EQ(
+      e, "scene.yaml:2:1: unknown key 'fricton' in component 'lsd' (linear_spring_dashpot): did you mean 'friction'?");
   std::string far = error_of("stiffness: 20\nzzzzzzzz: 1\n");
   EXPECT_NE(far.find("valid keys are: stiffness, restitution"), std::string::npos) << far;
 }
 
 TEST(Parameters, WrongTypeWrongUnitOutOfRangeMissing) {
-  EXPECT_NE(error_of("stiffness: soft\n").find("scene.yaml:1:12: parameter 'stiffness' of component 'lsd' (linear_spring_dashpot): 'soft' is not a number"),
+  EXPECT_NE(error_of("stiffness: soft\n")
+                .find("scene.yaml:1:12: parameter 'stiffness' of component 'lsd' (linear_spring_dashpot): 'soft' is "
+                      "not a number"),
             std::string::npos);
-  EXPECT_NE(error_of("stiffness: 20 m/s\n").find("'20 m/s' has dimension [m s^-1] but the parameter is in N/m [kg s^-2]"),
-            std::string::npos) << error_of("stiffness: 20 m/s\n");
-  EXPECT_NE(error_of("stiffness: 20\nrestitution: 1.5\n").find("scene.yaml:2:14: parameter 'restitution'"), std::string::npos);
+  EXPECT_NE(
+      error_of("stiffness: 20 m/s\n").find("'20 m/s' has dimension [m s^-1] but the parameter is in N/m [kg s^-2]"),
+      std::string::npos)
+      << error_of("stiffness: 20 m/s\n");
+  EXPECT_NE(error_of("stiffness: 20\nrestitution: 1.5\n").find("scene.yaml:2:14: parameter 'restitution'"),
+            std::string::npos);
   EXPECT_NE(error_of("stiffness: 20\nrestitution: 1.5\n").find("out of range; allowed: [0, 1]"), std::string::npos);
   EXPECT_NE(error_of("stiffness: -1\n").find("allowed: > 0"), std::string::npos);
-  EXPECT_NE(error_of("restitution: 0.5\n").find("missing required parameter 'stiffness' (number [N/m]: normal stiffness)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("restitution: 0.5\n").find("missing required parameter 'stiffness' (number [N/m]: normal stiffness)"),
+      std::string::npos);
   EXPECT_NE(error_of("stiffness: 1\nhistory: 2.5\n").find("expected an integer, got '2.5'"), std::string::npos);
   EXPECT_NE(error_of("stiffness: 1\nrolling: maybe\n").find("expected true or false"), std::string::npos);
   EXPECT_NE(error_of("stiffness: 1\nmodel: herz\n").find("'herz' is not one of {linear, hertz}; did you mean 'hertz'?"),
@@ -90,7 +97,8 @@ TEST(Parameters, WrongTypeWrongUnitOutOfRangeMissing) {
 TEST(Parameters, NestedBlocksReportTheirOwnLocation) {
   std::string e = error_of("stiffness: 1\nwalls:\n  - {name: bottom}\n  - {name: top, friction: -2}\n");
   EXPECT_NE(e.find("scene.yaml:4:27: parameter 'friction' of component 'lsd' (linear_spring_dashpot), walls item 2"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   std::string m = error_of("stiffness: 1\nshake: {}\n");
   EXPECT_NE(m.find("missing required parameter 'frequency'"), std::string::npos) << m;
   EXPECT_NE(error_of("stiffness: 1\nshake: {frequncy: 3}\n").find("did you mean 'frequency'?"), std::string::npos);

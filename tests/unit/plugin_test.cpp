@@ -37,7 +37,7 @@ TEST(Plugins, BuiltInPluginsLoadByNameAndRegisterTheirComponents) {
   EXPECT_EQ(g->family, "force");
   EXPECT_EQ(g->plugin, "gravity");
   EXPECT_EQ(g->stages, bit(Stage::setup) | bit(Stage::pre_force));  // (setup: it records g for the gas)
-  EXPECT_EQ(&l.load("gravity"), &r);  // loading twice is a no-op
+  EXPECT_EQ(&l.load("gravity"), &r);                                // loading twice is a no-op
   auto avail = l.available();
   for (const char* n : {"gravity", "symplectic_euler", "velocity_verlet", "particle_list", "lattice", "scalar_series"})
     EXPECT_NE(std::find(avail.begin(), avail.end(), n), avail.end()) << n;
@@ -48,7 +48,9 @@ TEST(Plugins, MissingPluginSaysWhereItLooked) {
   PluginLoader l(reg);
   l.add_search_dir("/nonexistent/plugins");
   std::string e = load_error(l, "gravty");
-  EXPECT_NE(e.find("plugin 'gravty' not found: no file granflow_gravty.so in /nonexistent/plugins, "), std::string::npos) << e;
+  EXPECT_NE(e.find("plugin 'gravty' not found: no file granflow_gravty.so in /nonexistent/plugins, "),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("did you mean 'gravity'?"), std::string::npos) << e;
 }
 
@@ -61,7 +63,8 @@ TEST(Plugins, FilesThatAreNotPluginsAreRefusedSpecifically) {
   EXPECT_NE(e1.find("is not a loadable shared library"), std::string::npos) << e1;
   std::string e2 = load_error(l, (gftest::test_plugin_dir() / "granflow_not_a_plugin.so").string());
   EXPECT_NE(e2.find("is a shared library but not a granflow plugin: it exports no 'granflow_plugin_entry'"),
-            std::string::npos) << e2;
+            std::string::npos)
+      << e2;
   EXPECT_NE(load_error(l, (d.path() / "granflow_none.so").string()).find("does not exist"), std::string::npos);
   EXPECT_TRUE(reg.names().empty());
 }
@@ -72,7 +75,9 @@ TEST(Plugins, ApiVersionMismatchIsRefusedBeforeRegistration) {
   l.add_search_dir(gftest::test_plugin_dir());
   std::string e = load_error(l, "api_mismatch");  // its register function would abort()
   EXPECT_NE(e.find("was built against plugin API version 999, but this granflow"), std::string::npos) << e;
-  EXPECT_NE(e.find("provides API version " + std::to_string(kPluginApiVersion) + "; rebuild the plugin"), std::string::npos) << e;
+  EXPECT_NE(e.find("provides API version " + std::to_string(kPluginApiVersion) + "; rebuild the plugin"),
+            std::string::npos)
+      << e;
   EXPECT_TRUE(l.loaded().empty());
 }
 
@@ -82,8 +87,9 @@ TEST(Plugins, DuplicateComponentNameNamesBothPluginsAndRollsBack) {
   l.add_search_dir(gftest::test_plugin_dir());
   l.load("gravity");
   std::string e = load_error(l, "duplicate_gravity");
-  EXPECT_EQ(e, "component name 'gravity' is registered twice: by plugin 'gravity' and by plugin 'duplicate_gravity'; "
-               "component names must be unique across all loaded plugins");
+  EXPECT_EQ(e,
+            "component name 'gravity' is registered twice: by plugin 'gravity' and by plugin 'duplicate_gravity'; "
+            "component names must be unique across all loaded plugins");
   EXPECT_EQ(reg.find("harmless_before_duplicate"), nullptr);  // all or nothing
   EXPECT_EQ(reg.find("gravity")->plugin, "gravity");
   EXPECT_FALSE(is_loaded(gftest::test_plugin_dir() / "granflow_duplicate_gravity.so"));

@@ -28,7 +28,9 @@ std::string scene(int threads, const std::string& friction = "0.5") {
          "  time_step: 2.08e-6 s\n"
          "  end_time: 2.496e-3 s\n"
          "  seed: 5\n"
-         "  threads: " + std::to_string(threads) + "\n"
+         "  threads: " +
+         std::to_string(threads) +
+         "\n"
          "  checkpoint: {every: 300, keep: 2}\n"
          "species:\n"
          "  bronze: {density: 8900 kg/m^3}\n"
@@ -48,7 +50,9 @@ std::string scene(int threads, const std::string& friction = "0.5") {
          "    stiffness: 20 N/m\n"
          "    restitution: 0.9\n"
          "    tangential_restitution: 0.5\n"
-         "    friction: " + friction + "\n"
+         "    friction: " +
+         friction +
+         "\n"
          "    skin: 10 um\n"
          "  integrator: {type: velocity_verlet}\n"
          "  watchdog: {type: watchdog, every: 50}\n"

@@ -29,7 +29,7 @@ TEST(Scenario, ExtendsAndIncludeMergeMapsDeepAndDerivedWins) {
   Scenario s = load_scenario(scene);
   ASSERT_EQ(s.files.size(), 3u);
   const YNode* sim = s.root.find("simulation");
-  EXPECT_EQ(sim->find("end_time")->scalar, "2");     // derived wins
+  EXPECT_EQ(sim->find("end_time")->scalar, "2");      // derived wins
   EXPECT_EQ(sim->find("time_step")->scalar, "1e-4");  // base kept
   const YNode* shaker = s.root.find("components")->find("shaker");
   EXPECT_EQ(shaker->find("frequency")->scalar, "130 Hz");
@@ -76,8 +76,10 @@ TEST(Scenario, MalformedYamlGivesTheLine) {
   std::string e = load_error(d.write("bad.yaml", "simulation:\n  time_step: [1, 2\n  end_time: 3\n"));
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
-  EXPECT_NE(load_error(d.write("dup.yaml", "a: 1\nb: 2\na: 3\n")).find("dup.yaml:3:1: duplicate key 'a'"), std::string::npos);
-  EXPECT_NE(load_error(d.write("two.yaml", "a: 1\n---\nb: 2\n")).find("more than one YAML document"), std::string::npos);
+  EXPECT_NE(load_error(d.write("dup.yaml", "a: 1\nb: 2\na: 3\n")).find("dup.yaml:3:1: duplicate key 'a'"),
+            std::string::npos);
+  EXPECT_NE(load_error(d.write("two.yaml", "a: 1\n---\nb: 2\n")).find("more than one YAML document"),
+            std::string::npos);
   EXPECT_EQ(load_error(d.write("one.yaml", "# c\n---\na: 1\n")), "");  // a leading marker is one document
   // yaml-cpp 0.7 stops silently at a stray ',' (and LoadAll would loop forever).
   EXPECT_NE(load_error(d.write("comma.yaml", ", x}\na: 1\n")).find("malformed YAML"), std::string::npos)

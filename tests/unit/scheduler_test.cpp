@@ -29,7 +29,6 @@ class Recorder final : public Component {
   std::string name_;
 };
 
-
 }  // namespace
 
 namespace {
@@ -42,7 +41,8 @@ std::unique_ptr<Simulation> recorder_sim(const std::string& components, Registry
   info.create = [](const Parameters& p, const BuildContext& b) -> Component* { return new Recorder(p, b); };
   reg.add(info);
   PluginLoader loader(reg);
-  Scenario sc = load_scenario_text("simulation: {time_step: 1, end_time: 4}\ncomponents:\n" + components, "t.yaml", ".");
+  Scenario sc =
+      load_scenario_text("simulation: {time_step: 1, end_time: 4}\ncomponents:\n" + components, "t.yaml", ".");
   return std::make_unique<Simulation>(sc, resolve_scenario(sc, reg, loader));
 }
 }  // namespace
@@ -77,8 +77,10 @@ TEST(Scheduler, IntervalMustBeAWholeNumberOfSteps) {
     recorder_sim("  gas: {type: recorder, interval: 2.5}\n", reg);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("interval 2.5 s is not a whole number of time steps (1 s): the ratio is 2.5; use `every: 3`"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "interval 2.5 s is not a whole number of time steps (1 s): the ratio is 2.5; use `every: 3`"),
+              std::string::npos)
+        << e.what();
   }
   Registry reg2;
   auto sim = recorder_sim("  gas: {type: recorder, interval: 3}\n", reg2);
@@ -95,8 +97,10 @@ TEST(Scheduler, TimingTableHasARowPerComponentAndStage) {
   std::ostringstream out;
   sim->scheduler().write_timing_table(out, 1.0);
   const std::string t = out.str();
-  EXPECT_NE(t.find("a                      recorder             integrate                   3"), std::string::npos) << t;
-  EXPECT_NE(t.find("clear forces           (core)               pre_force                   4"), std::string::npos) << t;
+  EXPECT_NE(t.find("a                      recorder             integrate                   3"), std::string::npos)
+      << t;
+  EXPECT_NE(t.find("clear forces           (core)               pre_force                   4"), std::string::npos)
+      << t;
   EXPECT_NE(t.find("per stage (the run):"), std::string::npos);
   g_log = nullptr;
 }

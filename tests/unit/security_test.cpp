@@ -23,7 +23,8 @@ std::string spring_scene(const std::string& plugins_block) {
          "simulation: {time_step: 1e-4 s, end_time: 1e-3 s, output: out}\n"
          "species: {glass: {density: 2500 kg/m^3}}\n"
          "components:\n"
-         "  p: {type: lattice, species: glass, count: 8, radius: 1 mm, region_min: [0, 0, 0], region_max: [1 cm, 1 cm, 1 cm]}\n"
+         "  p: {type: lattice, species: glass, count: 8, radius: 1 mm, region_min: [0, 0, 0], region_max: [1 cm, 1 cm, "
+         "1 cm]}\n"
          "  spring: {type: harmonic_spring, stiffness: 1 N/m}\n"
          "  integrator: {type: symplectic_euler}\n";
 }
@@ -102,11 +103,11 @@ TEST(ScenePlugins, ALinkOutOfATrustedFolderIsRefused) {
                                "' is a link to '" + (outside / "granflow_harmonic_spring.so").string() +
                                "', outside the trusted plugin folders");
   // A link that stays inside the trusted folders is fine.
-  EXPECT_EQ(run_cli("validate --plugin-path " + q(d.path() / "trusted") + " --plugin-path " + q(outside) + " " +
-                        q(scene),
-                    d.path())
-                .status,
-            0);
+  EXPECT_EQ(
+      run_cli("validate --plugin-path " + q(d.path() / "trusted") + " --plugin-path " + q(outside) + " " + q(scene),
+              d.path())
+          .status,
+      0);
 }
 
 TEST(UserConfig, AMalformedConfigFileIsNamedWithItsLine) {
@@ -127,10 +128,12 @@ std::string small_scene(const std::string& simulation_extra, const std::string& 
          "}\n"
          "species: {glass: {density: 2500 kg/m^3}}\n"
          "components:\n"
-         "  p: {type: lattice, species: glass, count: 8, radius: 1 mm, region_min: [0, 0, 0], region_max: [1 cm, 1 cm, 1 cm]}\n"
+         "  p: {type: lattice, species: glass, count: 8, radius: 1 mm, region_min: [0, 0, 0], region_max: [1 cm, 1 cm, "
+         "1 cm]}\n"
          "  gravity: {type: gravity}\n"
          "  integrator: {type: symplectic_euler}\n"
-         "  series: {type: scalar_series, every: 5, file: '" + writer_file + "'}\n";
+         "  series: {type: scalar_series, every: 5, file: '" +
+         writer_file + "'}\n";
 }
 
 TEST(SceneOutput, AScenePointingOutsideItsFolderAndTheWorkingDirectoryIsRefused) {
@@ -148,8 +151,7 @@ TEST(SceneOutput, AScenePointingOutsideItsFolderAndTheWorkingDirectoryIsRefused)
   EXPECT_EQ(run_cli("run --quiet " + q(scene), d.path() / "work").status, 0);
   EXPECT_TRUE(fs::exists(d.path() / "work/runs/a/series.csv"));
   const fs::path away = d.write("scenes/away.yaml", small_scene(", output: '" + elsewhere.path().string() + "/r'"));
-  EXPECT_EQ(run_cli("run --quiet " + q(away) + " --output " + q(elsewhere.path() / "r"), d.path() / "work").status,
-            0);
+  EXPECT_EQ(run_cli("run --quiet " + q(away) + " --output " + q(elsewhere.path() / "r"), d.path() / "work").status, 0);
   EXPECT_TRUE(fs::exists(elsewhere.path() / "r/series.csv"));
 }
 
@@ -225,24 +227,25 @@ TEST(SceneOutput, ARestartContinuesOnlyARunsOwnFolder) {
 
 TEST(SceneResources, MoreMemoryThanTheMachineHasIsRefusedAtValidate) {
   TempDir d;
-  const fs::path scene = d.write(
-      "big.yaml",
-      "simulation: {time_step: 1e-6 s, end_time: 1e-3 s, output: out}\n"
-      "species: {glass: {density: 2500 kg/m^3}}\n"
-      "components:\n"
-      "  p: {type: lattice, species: glass, count: 100000000, radius: 1 um, region_min: [0, 0, 0], region_max: [1 m, 1 m, 1 m]}\n"
-      "  integrator: {type: symplectic_euler}\n");
+  const fs::path scene = d.write("big.yaml",
+                                 "simulation: {time_step: 1e-6 s, end_time: 1e-3 s, output: out}\n"
+                                 "species: {glass: {density: 2500 kg/m^3}}\n"
+                                 "components:\n"
+                                 "  p: {type: lattice, species: glass, count: 100000000, radius: 1 um, region_min: [0, "
+                                 "0, 0], region_max: [1 m, 1 m, 1 m]}\n"
+                                 "  integrator: {type: symplectic_euler}\n");
   CliResult r = run_cli("validate " + q(scene), d.path());
-  expect_one_line_error(r, "the scene would need about 150.06 GB of memory (the core: 100000000 particles x 1500 bytes");
+  expect_one_line_error(r,
+                        "the scene would need about 150.06 GB of memory (the core: 100000000 particles x 1500 bytes");
   // (this machine's figure depends on the machine; the user's limit does not)
   const fs::path config = d.write("config.yaml", "memory_limit: 1e8\n");
-  const fs::path small = d.write(
-      "small.yaml",
-      "simulation: {time_step: 1e-6 s, end_time: 1e-3 s, output: out}\n"
-      "species: {glass: {density: 2500 kg/m^3}}\n"
-      "components:\n"
-      "  p: {type: lattice, species: glass, count: 30000, radius: 1 um, region_min: [0, 0, 0], region_max: [1 m, 1 m, 1 m]}\n"
-      "  integrator: {type: symplectic_euler}\n");
+  const fs::path small = d.write("small.yaml",
+                                 "simulation: {time_step: 1e-6 s, end_time: 1e-3 s, output: out}\n"
+                                 "species: {glass: {density: 2500 kg/m^3}}\n"
+                                 "components:\n"
+                                 "  p: {type: lattice, species: glass, count: 30000, radius: 1 um, region_min: [0, 0, "
+                                 "0], region_max: [1 m, 1 m, 1 m]}\n"
+                                 "  integrator: {type: symplectic_euler}\n");
   EXPECT_EQ(run_cli("validate " + q(small), d.path()).status, 0);
   setenv("GRANFLOW_TEST_CONFIG", config.c_str(), 1);
   r = run_cli("validate " + q(small), d.path());
@@ -254,17 +257,18 @@ TEST(SceneResources, MoreMemoryThanTheMachineHasIsRefusedAtValidate) {
 
 TEST(SceneResources, MoreOutputThanTheDiskHoldsIsRefusedAtValidate) {
   TempDir d;
-  const fs::path scene = d.write(
-      "long.yaml",
-      "simulation: {time_step: 1e-6 s, end_time: 100 s, output: out}\n"
-      "species: {glass: {density: 2500 kg/m^3}}\n"
-      "components:\n"
-      "  p: {type: lattice, species: glass, count: 100000, radius: 1 um, region_min: [0, 0, 0], region_max: [1 m, 1 m, 1 m]}\n"
-      "  integrator: {type: symplectic_euler}\n"
-      "  h5: {type: hdf5, every: 1}\n");
+  const fs::path scene = d.write("long.yaml",
+                                 "simulation: {time_step: 1e-6 s, end_time: 100 s, output: out}\n"
+                                 "species: {glass: {density: 2500 kg/m^3}}\n"
+                                 "components:\n"
+                                 "  p: {type: lattice, species: glass, count: 100000, radius: 1 um, region_min: [0, 0, "
+                                 "0], region_max: [1 m, 1 m, 1 m]}\n"
+                                 "  integrator: {type: symplectic_euler}\n"
+                                 "  h5: {type: hdf5, every: 1}\n");
   CliResult r = run_cli("validate " + q(scene), d.path());
-  expect_one_line_error(r, "the run would write about 920000.02 GB (writer 'h5' (hdf5): 100000002 snapshots x 100000 "
-                           "particles x 92 bytes), more than the ");
+  expect_one_line_error(r,
+                        "the run would write about 920000.02 GB (writer 'h5' (hdf5): 100000002 snapshots x 100000 "
+                        "particles x 92 bytes), more than the ");
   EXPECT_NE(r.err.find("free on the disk of 'out'; write fewer snapshots"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d.path() / "out"));
 }

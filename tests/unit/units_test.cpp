@@ -40,8 +40,8 @@ TEST(Units, DimensionsAreCheckedNotJustNames) {
 }
 
 TEST(Units, RejectsWhatIsNotANumberWithAUnit) {
-  for (const char* bad : {"", "abc", "5 furlongs", "1e400", "nan", "inf", "0x10", "5 m^", "5 m//s", "5 m/",
-                          "5 e", "1.2.3 m", "--5"}) {
+  for (const char* bad :
+       {"", "abc", "5 furlongs", "1e400", "nan", "inf", "0x10", "5 m^", "5 m//s", "5 m/", "5 e", "1.2.3 m", "--5"}) {
     EXPECT_THROW(parse_quantity(bad), std::invalid_argument) << bad;
   }
   try {

@@ -29,32 +29,33 @@ std::string fmt(const char* f, ...) {
 // Two particles approaching head-on along x; returns the measured normal
 // restitution -(v1 - v2)_after / (v1 - v2)_before.
 double binary_restitution(double e, double dt = 1e-7) {
-  auto b = gftest::build(fmt(
-      "simulation: {time_step: %.17g, end_time: 1e-4}\n"
-      "species: {glass: {density: 2525}}\n"
-      "components:\n"
-      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: %.17g, friction: 0}\n"
-      "  integrator: {type: velocity_verlet}\n"
-      "  p:\n    type: particle_list\n    particles:\n"
-      "      - {species: glass, radius: 55 um, position: [-56 um, 0, 0], velocity: [0.05, 0, 0]}\n"
-      "      - {species: glass, radius: 55 um, position: [56 um, 0, 0], velocity: [-0.05, 0, 0]}\n",
-      dt, e));
+  auto b =
+      gftest::build(fmt("simulation: {time_step: %.17g, end_time: 1e-4}\n"
+                        "species: {glass: {density: 2525}}\n"
+                        "components:\n"
+                        "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: %.17g, friction: 0}\n"
+                        "  integrator: {type: velocity_verlet}\n"
+                        "  p:\n    type: particle_list\n    particles:\n"
+                        "      - {species: glass, radius: 55 um, position: [-56 um, 0, 0], velocity: [0.05, 0, 0]}\n"
+                        "      - {species: glass, radius: 55 um, position: [56 um, 0, 0], velocity: [-0.05, 0, 0]}\n",
+                        dt, e));
   b->sim->advance(b->sim->settings().steps);
   const Vec3* v = b->sim->state().particles.velocity();
   return -(v[0].x() - v[1].x()) / 0.1;
 }
 
 double wall_restitution(double e, double dt = 1e-7) {
-  auto b = gftest::build(fmt(
-      "simulation: {time_step: %.17g, end_time: 1e-4}\n"
-      "species: {glass: {density: 2525}}\n"
-      "components:\n"
-      "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 1 mm]}\n"
-      "  contact: {type: linear_spring_dashpot, stiffness: 1, restitution: 0.5,\n"
-      "            walls: [{walls: [z_lo], stiffness: 20, restitution: %.17g}]}\n"
-      "  integrator: {type: velocity_verlet}\n"
-      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 um], velocity: [0, 0, -0.1]}]}\n",
-      dt, e));
+  auto b =
+      gftest::build(fmt("simulation: {time_step: %.17g, end_time: 1e-4}\n"
+                        "species: {glass: {density: 2525}}\n"
+                        "components:\n"
+                        "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 1 mm]}\n"
+                        "  contact: {type: linear_spring_dashpot, stiffness: 1, restitution: 0.5,\n"
+                        "            walls: [{walls: [z_lo], stiffness: 20, restitution: %.17g}]}\n"
+                        "  integrator: {type: velocity_verlet}\n"
+                        "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 "
+                        "um], velocity: [0, 0, -0.1]}]}\n",
+                        dt, e));
   b->sim->advance(b->sim->settings().steps);
   return b->sim->state().particles.velocity()[0].z() / 0.1;
 }
@@ -87,15 +88,17 @@ struct Oblique {
 };
 // A sphere hits the floor obliquely without spin, friction high enough to stick.
 Oblique oblique_wall(double mu, double b0, double vx) {
-  auto b = gftest::build(fmt(
-      "simulation: {time_step: 1e-7, end_time: 1e-4}\n"
-      "species: {glass: {density: 2525}}\n"
-      "components:\n"
-      "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 1 mm]}\n"
-      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.97, tangential_restitution: %.17g, friction: %.17g}\n"
-      "  integrator: {type: velocity_verlet}\n"
-      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 um], velocity: [%.17g, 0, -0.1]}]}\n",
-      b0, mu, vx));
+  auto b =
+      gftest::build(fmt("simulation: {time_step: 1e-7, end_time: 1e-4}\n"
+                        "species: {glass: {density: 2525}}\n"
+                        "components:\n"
+                        "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 1 mm]}\n"
+                        "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.97, "
+                        "tangential_restitution: %.17g, friction: %.17g}\n"
+                        "  integrator: {type: velocity_verlet}\n"
+                        "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 "
+                        "um], velocity: [%.17g, 0, -0.1]}]}\n",
+                        b0, mu, vx));
   b->sim->advance(b->sim->settings().steps);
   const auto& P = b->sim->state().particles;
   const Vec3 vc = P.velocity()[0] - kR * P.angular_velocity()[0].cross(Vec3::UnitZ());
@@ -120,9 +123,11 @@ TEST(LinearSpringDashpot, SlidingImpactLosesMuTimesTheNormalImpulse) {
       "species: {glass: {density: 2525}}\n"
       "components:\n"
       "  box: {type: box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 1 mm]}\n"
-      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.97, tangential_restitution: 0.33, friction: 0.1}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.97, tangential_restitution: 0.33, "
+      "friction: 0.1}\n"
       "  integrator: {type: velocity_verlet}\n"
-      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 um], velocity: [1.0, 0, -0.1]}]}\n");
+      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, 57 um], velocity: [1.0, "
+      "0, -0.1]}]}\n");
   b->sim->advance(b->sim->settings().steps);
   const auto& P = b->sim->state().particles;
   const double e = P.velocity()[0].z() / 0.1;
@@ -136,16 +141,17 @@ namespace {
 double incline_acceleration(double tan_theta, double* slip = nullptr) {
   const double th = std::atan(tan_theta), g = 9.81, T = 0.02;
   const double delta = kM * g * std::cos(th) / 20.0;  // resting overlap
-  auto b = gftest::build(fmt(
-      "simulation: {time_step: 1e-6, end_time: %.17g}\n"
-      "species: {glass: {density: 2525}}\n"
-      "components:\n"
-      "  gravity: {type: gravity, g: [%.17g, 0, %.17g]}\n"
-      "  box: {type: box, lo: [-10 cm, -1 mm, 0], hi: [10 cm, 1 mm, 1 mm]}\n"
-      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.5, tangential_restitution: 0.5, friction: 0.1}\n"
-      "  integrator: {type: velocity_verlet}\n"
-      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, %.17g]}]}\n",
-      T, g * std::sin(th), -g * std::cos(th), kR - delta));
+  auto b = gftest::build(
+      fmt("simulation: {time_step: 1e-6, end_time: %.17g}\n"
+          "species: {glass: {density: 2525}}\n"
+          "components:\n"
+          "  gravity: {type: gravity, g: [%.17g, 0, %.17g]}\n"
+          "  box: {type: box, lo: [-10 cm, -1 mm, 0], hi: [10 cm, 1 mm, 1 mm]}\n"
+          "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.5, tangential_restitution: 0.5, "
+          "friction: 0.1}\n"
+          "  integrator: {type: velocity_verlet}\n"
+          "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, %.17g]}]}\n",
+          T, g * std::sin(th), -g * std::cos(th), kR - delta));
   b->sim->advance(b->sim->settings().steps);
   const auto& P = b->sim->state().particles;
   if (slip) *slip = P.velocity()[0].x() - kR * P.angular_velocity()[0].y();
@@ -174,7 +180,8 @@ std::string cloud(double e, double mu, double dt, double t_end, const std::strin
       "simulation: {time_step: %.17g, end_time: %.17g, seed: 11}\n"
       "species: {glass: {density: 2525}, bronze: {density: 8900}}\n"
       "components:\n%s"
-      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: %.17g, tangential_restitution: 0.5, friction: %.17g}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: %.17g, tangential_restitution: 0.5, "
+      "friction: %.17g}\n"
       "  integrator: {type: velocity_verlet}\n"
       "  a: {type: lattice, species: glass, count: %d, radius: 55 um, region_min: [0.1 mm, 0.1 mm, 0.1 mm],\n"
       "      region_max: [0.9 mm, 0.9 mm, 0.45 mm], velocity: [0, 0, 0.1], velocity_spread: 0.1}\n"
@@ -187,7 +194,8 @@ double kinetic(State& s) {
   auto& P = s.particles;
   double k = 0;
   for (std::size_t i = 0; i < P.size(); ++i)
-    k += 0.5 * P.mass_collision()[i] * P.velocity()[i].squaredNorm() + 0.5 * P.inertia()[i] * P.angular_velocity()[i].squaredNorm();
+    k += 0.5 * P.mass_collision()[i] * P.velocity()[i].squaredNorm() +
+         0.5 * P.inertia()[i] * P.angular_velocity()[i].squaredNorm();
   return k;
 }
 // Spring energy of all overlaps (pairs by brute force, and walls).
@@ -255,16 +263,17 @@ TEST(LinearSpringDashpot, MomentumConservedToRoundOff) {
 // outcome must match a run whose list is never rebuilt during the contact.
 TEST(LinearSpringDashpot, HistorySurvivesNeighbourRebuilds) {
   auto run = [](double skin, std::int64_t* builds) {
-    auto b = gftest::build(fmt(
-        "simulation: {time_step: 1e-7, end_time: 1e-4}\n"
-        "species: {glass: {density: 2525}}\n"
-        "components:\n"
-        "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.9, tangential_restitution: 0.4, friction: 5, skin: %.17g}\n"
-        "  integrator: {type: velocity_verlet}\n"
-        "  p:\n    type: particle_list\n    particles:\n"
-        "      - {species: glass, radius: 55 um, position: [-56 um, -20 um, 0], velocity: [0.05, 0.05, 0]}\n"
-        "      - {species: glass, radius: 55 um, position: [56 um, 20 um, 0], velocity: [-0.05, -0.05, 0]}\n",
-        skin));
+    auto b = gftest::build(
+        fmt("simulation: {time_step: 1e-7, end_time: 1e-4}\n"
+            "species: {glass: {density: 2525}}\n"
+            "components:\n"
+            "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.9, tangential_restitution: 0.4, "
+            "friction: 5, skin: %.17g}\n"
+            "  integrator: {type: velocity_verlet}\n"
+            "  p:\n    type: particle_list\n    particles:\n"
+            "      - {species: glass, radius: 55 um, position: [-56 um, -20 um, 0], velocity: [0.05, 0.05, 0]}\n"
+            "      - {species: glass, radius: 55 um, position: [56 um, 20 um, 0], velocity: [-0.05, -0.05, 0]}\n",
+            skin));
     b->sim->advance(b->sim->settings().steps);
     *builds = b->sim->state().neighbors.builds();
     return std::make_pair(b->sim->state().particles.velocity()[0], b->sim->state().particles.angular_velocity()[0]);

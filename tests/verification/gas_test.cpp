@@ -59,23 +59,32 @@ struct Fall {
 // not feel it, so it stays at rest). Returns its final speed.
 double fall_speed(const Fall& f) {
   const std::string yaml =
-      "simulation: {time_step: 1e-5 s, end_time: " + std::to_string(f.end_time) + " s}\n"
+      "simulation: {time_step: 1e-5 s, end_time: " + std::to_string(f.end_time) +
+      " s}\n"
       "species:\n"
-      "  " + f.species + ": {density: " + std::to_string(f.density) + " kg/m^3, density_gas: " +
-      std::to_string(f.density_gas) + " kg/m^3, density_gravity: " + std::to_string(f.density_gravity) +
-      " kg/m^3, density_collision: " + std::to_string(f.density_collision) + " kg/m^3}\n"
+      "  " +
+      f.species + ": {density: " + std::to_string(f.density) +
+      " kg/m^3, density_gas: " + std::to_string(f.density_gas) +
+      " kg/m^3, density_gravity: " + std::to_string(f.density_gravity) +
+      " kg/m^3, density_collision: " + std::to_string(f.density_collision) +
+      " kg/m^3}\n"
       "components:\n"
       "  gravity: {type: gravity}\n"
-      "  box: {type: box, hi: [4 mm, 0.65 mm, " + std::to_string(f.box_height) + " m]}\n"
+      "  box: {type: box, hi: [4 mm, 0.65 mm, " +
+      std::to_string(f.box_height) +
+      " m]}\n"
       "  gas: {type: compressible_gas, every: 12, lo: [0, 0, 0], hi: [4 mm, 0.65 mm, " +
       std::to_string(f.box_height) + " m], cells: [1, 1, " + std::to_string(static_cast<int>(f.box_height / 0.01)) +
       "], two_way: false}\n"
-      "  drag: {type: " + f.closure + "}\n"
+      "  drag: {type: " +
+      f.closure +
+      "}\n"
       "  integrator: {type: symplectic_euler}\n"
       "  particle:\n"
       "    type: particle_list\n"
-      "    particles: [{species: " + f.species + ", radius: 55 um, position: [2 mm, 0.325 mm, " +
-      std::to_string(f.box_height - 0.005) + " m], velocity: [0, 0, " + std::to_string(-f.start_speed) + "]}]\n";
+      "    particles: [{species: " +
+      f.species + ", radius: 55 um, position: [2 mm, 0.325 mm, " + std::to_string(f.box_height - 0.005) +
+      " m], velocity: [0, 0, " + std::to_string(-f.start_speed) + "]}]\n";
   auto b = gftest::build(yaml);
   b->sim->advance(b->sim->settings().steps);
   return -b->sim->state().particles.velocity()[0].z();
@@ -100,7 +109,8 @@ double reference_speed(const Fall& f, const std::function<double(double, double)
 
 void expect_terminal(const Fall& f, const std::function<double(double, double)>& F, double tol = 0.01) {
   const double got = fall_speed(f), want = reference_speed(f, F);
-  EXPECT_NEAR(got / want, 1.0, tol) << f.closure << " " << f.species << ": " << got << " m/s against " << want << " m/s";
+  EXPECT_NEAR(got / want, 1.0, tol) << f.closure << " " << f.species << ": " << got << " m/s against " << want
+                                    << " m/s";
   std::printf("%s, %s (rho_gas %g, rho_grav %g, rho_coll %g): %.5f m/s, reference %.5f m/s, %+.2e\n", f.closure.c_str(),
               f.species.c_str(), f.density_gas, f.density_gravity, f.density_collision, got, want, got / want - 1);
 }
@@ -168,13 +178,15 @@ namespace {
 std::string closed_box_gas(double frequency, double gamma, const std::string& cells, double end_time, int dims = 2) {
   // A box 8.25 x 0.65 x 10 mm shaken at (f, Gamma), gas only; the grid covers
   // the travel (A = Gamma g / (2 pi f)^2: 0.90 mm at 55 Hz / 11).
-  return "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + std::to_string(end_time) + " s}\n"
+  return "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + std::to_string(end_time) +
+         " s}\n"
          "species: {glass: {density: 2525 kg/m^3}}\n"
          "components:\n"
-         "  box: {type: vibrating_box, hi: [8.25 mm, 0.65 mm, 10 mm], frequency: " + std::to_string(frequency) +
-         " Hz, gamma: " + std::to_string(gamma) + "}\n"
-         "  gas: {type: compressible_gas, every: 12, dimensions: " + std::to_string(dims) +
-         ", lo: [0, 0, -1.32 mm], hi: [8.25 mm, 0.65 mm, 11.22 mm], cells: " + cells + "}\n";
+         "  box: {type: vibrating_box, hi: [8.25 mm, 0.65 mm, 10 mm], frequency: " +
+         std::to_string(frequency) + " Hz, gamma: " + std::to_string(gamma) +
+         "}\n"
+         "  gas: {type: compressible_gas, every: 12, dimensions: " +
+         std::to_string(dims) + ", lo: [0, 0, -1.32 mm], hi: [8.25 mm, 0.65 mm, 11.22 mm], cells: " + cells + "}\n";
 }
 
 double diag(const gftest::Built& b, const std::string& name) {
@@ -195,7 +207,8 @@ TEST(GasSolver, MassInAClosedShakenBoxIsConservedOverHundredsOfCycles) {
     b->sim->advance(b->sim->settings().steps - 12);
     const double m1 = diag(*b, "gas.gas_mass");
     EXPECT_NEAR(m1 / m0 - 1, 0.0, 1e-12) << f << " Hz: " << m0 << " -> " << m1;
-    std::printf("%g Hz, Gamma %g, %d cycles: gas mass %.15g -> %.15g kg (%+.1e)\n", f, gamma, cycles, m0, m1, m1 / m0 - 1);
+    std::printf("%g Hz, Gamma %g, %d cycles: gas mass %.15g -> %.15g kg (%+.1e)\n", f, gamma, cycles, m0, m1,
+                m1 / m0 - 1);
   }
 }
 
@@ -227,12 +240,13 @@ TEST(GasSolver, PressurePulseTravelsAtTheIsothermalSoundSpeed) {
   const double L = 0.2, dx = L / n, c = std::sqrt(1e5 / kRhoGas);
   const double dt_gas = 0.25 * dx / c;  // a fine step: acoustic CFL 0.25
   const std::string yaml =
-      "simulation: {time_step: " + sci(dt_gas) + " s, end_time: 1 s}\n"
+      "simulation: {time_step: " + sci(dt_gas) +
+      " s, end_time: 1 s}\n"
       "species: {glass: {density: 2525 kg/m^3}}\n"
       "components:\n"
       "  box: {type: box, hi: [0.2 m, 1 mm, 1 mm]}\n"
-      "  gas: {type: compressible_gas, every: 1, lo: [0, 0, 0], hi: [0.2 m, 1 mm, 1 mm], cells: [" + std::to_string(n) +
-      ", 1, 1], convection: false}\n";
+      "  gas: {type: compressible_gas, every: 1, lo: [0, 0, 0], hi: [0.2 m, 1 mm, 1 mm], cells: [" +
+      std::to_string(n) + ", 1, 1], convection: false}\n";
   auto b = gftest::build(yaml);
   b->sim->advance(1);  // (the first gas step sets up the gas mass; then the pulse is put in)
   auto& g = *b->sim->state().grid;
@@ -279,7 +293,8 @@ TEST(GasSolver, TwoDAndThreeDAgreeOnAProblemUniformInY) {
         const double p2 = g2.data(i2.pressure)[g2.spec().index(i, 0, k)];
         const double p3 = g3.data(i3.pressure)[g3.spec().index(i, j, k)];
         worst = std::max(worst, std::fabs(p2 - p3));
-        EXPECT_NEAR(g2.data(i2.velocity)[3 * g2.spec().index(i, 0, k) + 2], g3.data(i3.velocity)[3 * g3.spec().index(i, j, k) + 2], 1e-9);
+        EXPECT_NEAR(g2.data(i2.velocity)[3 * g2.spec().index(i, 0, k) + 2],
+                    g3.data(i3.velocity)[3 * g3.spec().index(i, j, k) + 2], 1e-9);
       }
   EXPECT_LT(worst, 1e-6) << "Pa";
   EXPECT_NEAR(diag(*b2, "gas.floor_pressure"), diag(*b3, "gas.floor_pressure"), 1e-6);
@@ -316,7 +331,8 @@ TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
   Vec3 on_particles = Vec3::Zero(), on_gas = Vec3::Zero();
   for (const auto& f : st.gas.force) on_particles += f;
   double solid = 0, solid_grid = 0;
-  for (std::size_t i = 0; i < st.particles.size(); ++i) solid += 4.0 / 3.0 * kPi * std::pow(st.particles.radius()[i], 3);
+  for (std::size_t i = 0; i < st.particles.size(); ++i)
+    solid += 4.0 / 3.0 * kPi * std::pow(st.particles.radius()[i], 3);
   for (std::size_t c = 0; c < spec.cell_count(); ++c) {
     for (std::size_t d = 0; d < 3; ++d)
       on_gas[static_cast<Eigen::Index>(d)] +=
@@ -329,14 +345,16 @@ TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
     }
   }
   EXPECT_GT(on_particles.norm(), 0);
-  EXPECT_LT((on_particles - on_gas).norm(), 1e-12 * on_particles.norm()) << on_particles.transpose() << " vs " << on_gas.transpose();
+  EXPECT_LT((on_particles - on_gas).norm(), 1e-12 * on_particles.norm())
+      << on_particles.transpose() << " vs " << on_gas.transpose();
   EXPECT_NEAR(solid_grid / solid, 1.0, 1e-12);
   // The weights reproduce a linear field inside the grid.
   const Vec3 x(0.7e-3, 0.2e-3, 1.3e-3);
   granflow::CellWeights w;
   granflow::cell_weights(spec, x, nullptr, w);
   double sum = 0, zi = 0;
-  for (int k = 0; k < w.n; ++k) sum += w.w[k], zi += w.w[k] * spec.centre(static_cast<int>(w.cell[k] % 6), 0, static_cast<int>(w.cell[k] / 6)).z();
+  for (int k = 0; k < w.n; ++k)
+    sum += w.w[k], zi += w.w[k] * spec.centre(static_cast<int>(w.cell[k] % 6), 0, static_cast<int>(w.cell[k] / 6)).z();
   EXPECT_NEAR(sum, 1.0, 1e-15);
   EXPECT_NEAR(zi, x.z(), 1e-15);
 }
@@ -393,8 +411,11 @@ std::string packed_bed(double dp, const std::string& floor_extra = "") {
       "  box: {type: box, hi: [2.64 mm, 0.66 mm, 6.6 mm]}\n"
       "  gas: {type: compressible_gas, every: 10, lo: [0, 0, 0], hi: [2.64 mm, 0.66 mm, 6.6 mm], cells: [8, 1, 20]}\n"
       "  drag: {type: ergun_wen_yu}\n"
-      "  bottom: {type: prescribed_pressure, wall: z_lo, pressure: " + sci(1e5 + dp) + " Pa}\n"
-      "  top: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n" + floor_extra +
+      "  bottom: {type: prescribed_pressure, wall: z_lo, pressure: " +
+      sci(1e5 + dp) +
+      " Pa}\n"
+      "  top: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n" +
+      floor_extra +
       "  freeze: {type: frozen_particles}\n"
       "  integrator: {type: velocity_verlet}\n"
       "  bed:\n"
@@ -427,7 +448,8 @@ TEST(GasBoundaries, PackedBedBetweenTwoPressuresGivesTheErgunPressureDrop) {
   EXPECT_NEAR(eps, 1 - kPi / 6, 1e-9);
   const double uz = g.data(id.velocity)[3 * spec.index(3, 0, 5) + 2];
   const double U = eps * uz, d = 110e-6, rho = g.data(id.density)[spec.index(3, 0, 5)];
-  const double dpdz = (g.data(id.pressure)[spec.index(3, 0, 7)] - g.data(id.pressure)[spec.index(3, 0, 2)]) / (5 * 0.33e-3);
+  const double dpdz =
+      (g.data(id.pressure)[spec.index(3, 0, 7)] - g.data(id.pressure)[spec.index(3, 0, 2)]) / (5 * 0.33e-3);
   const double ergun = 150 * kMu * (1 - eps) * (1 - eps) * U / (eps * eps * eps * d * d) +
                        1.75 * rho * (1 - eps) * U * U / (eps * eps * eps * d);
   EXPECT_GT(U, 0.01);
@@ -452,7 +474,8 @@ struct Fluidised {
 };
 Fluidised fluidise(double U, double end_time) {
   const std::string yaml =
-      "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + sci(end_time) + " s, seed: 3,\n"
+      "simulation: {time_step: 2.0833333333333333e-6 s, end_time: " + sci(end_time) +
+      " s, seed: 3,\n"
       "             settle: {max_time: 1 s, speed: 1 cm/s}}\n"
       "species: {glass: {density: 2525 kg/m^3}}\n"
       "components:\n"
@@ -465,7 +488,9 @@ Fluidised fluidise(double U, double end_time) {
       "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.9, friction: 0}\n"
       "  gas: {type: compressible_gas, every: 12, lo: [0, 0, 0], hi: [0.66 mm, 0.66 mm, 6.6 mm], cells: [2, 1, 20]}\n"
       "  drag: {type: ergun_wen_yu}\n"
-      "  inflow: {type: prescribed_inflow, wall: z_lo, superficial_velocity: " + sci(U) + " m/s}\n"
+      "  inflow: {type: prescribed_inflow, wall: z_lo, superficial_velocity: " +
+      sci(U) +
+      " m/s}\n"
       "  outflow: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n"
       "  integrator: {type: symplectic_euler}\n";
   auto b = gftest::build(yaml);
@@ -524,9 +549,10 @@ TEST(GasBoundaries, BedFluidisedByAnInflowStartsAtTheMinimumFluidisationVelocity
   // The onset measured: the fixed bed's line through the two points below U_mf, where it reaches the weight.
   const double slope = (c.dp - a.dp) / (0.008 - 0.004);
   const double onset = 0.008 + (c.weight - c.dp) / slope;
-  std::printf("fixed bed: eps %.4f; dp %.2f Pa at 4 mm/s, %.2f Pa at 8 mm/s; weight %.2f Pa; onset %.5f m/s, "
-              "closure's U_mf %.5f m/s (%+.2e); at 30 mm/s dp %.2f Pa (%+.2e of the weight)\n",
-              eps, a.dp, c.dp, a.weight, onset, umf, onset / umf - 1, f.dp, f.dp / f.weight - 1);
+  std::printf(
+      "fixed bed: eps %.4f; dp %.2f Pa at 4 mm/s, %.2f Pa at 8 mm/s; weight %.2f Pa; onset %.5f m/s, "
+      "closure's U_mf %.5f m/s (%+.2e); at 30 mm/s dp %.2f Pa (%+.2e of the weight)\n",
+      eps, a.dp, c.dp, a.weight, onset, umf, onset / umf - 1, f.dp, f.dp / f.weight - 1);
   EXPECT_LT(a.dp, 0.9 * a.weight);
   EXPECT_LT(c.dp, 0.9 * c.weight);
   EXPECT_NEAR(onset / umf, 1.0, 0.10);
@@ -581,21 +607,23 @@ TEST(GasCoupling, UniformSuspensionRelaxesToTheGasVelocityAtTheAnalyticRate) {
 // why the averaging is then wrong.
 TEST(GasSolver, CellsSmallerThanAParticleAreWarnedAbout) {
   gftest::TempDir d;
-  d.write("scene.yaml",
-          "simulation: {time_step: 1e-5 s, end_time: 2.4e-4 s, output: out}\n"
-          "species: {glass: {density: 2525 kg/m^3}}\n"
-          "components:\n"
-          "  gravity: {type: gravity}\n"
-          "  box: {type: box, hi: [0.8 mm, 0.65 mm, 1 mm]}\n"
-          "  gas: {type: compressible_gas, lo: [0, 0, 0], hi: [0.8 mm, 0.65 mm, 1 mm], cells: [10, 1, 10]}\n"
-          "  drag: {type: ergun_wen_yu}\n"
-          "  integrator: {type: symplectic_euler}\n"
-          "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0.4 mm, 0.3 mm, 0.5 mm]}]}\n");
+  d.write(
+      "scene.yaml",
+      "simulation: {time_step: 1e-5 s, end_time: 2.4e-4 s, output: out}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: box, hi: [0.8 mm, 0.65 mm, 1 mm]}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, 0], hi: [0.8 mm, 0.65 mm, 1 mm], cells: [10, 1, 10]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0.4 mm, 0.3 mm, 0.5 mm]}]}\n");
   const auto r = gftest::run_cli("run scene.yaml", d.path());
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("granflow: warning: gas solver 'gas': the cell size 8e-05 m is smaller than the largest particle "
-                       "diameter 0.00011 m; the volume averaging is then wrong"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("granflow: warning: gas solver 'gas': the cell size 8e-05 m is smaller than the largest particle "
+                 "diameter 0.00011 m; the volume averaging is then wrong"),
+      std::string::npos)
       << r.err;
 }
 
@@ -614,10 +642,11 @@ TEST(GasSolver, PressureThatDoesNotConvergeIsARunErrorNamingStepCellAndChange) {
   const auto r = gftest::run_cli("run --quiet scene.yaml", d.path());
   EXPECT_EQ(r.status, 3) << r.err;
   // (substrings, not <regex>: GCC 12 warns falsely inside <regex> in the sanitizer build)
-  for (const char* part : {"gas solver 'gas': the pressure did not converge at gas step 1 (t = 2.5e-05 s) after 1 iterations: "
-                           "the largest change ",
-                           " Pa is in cell (", ", 0, ",
-                           "), above tolerance x p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step"})
+  for (const char* part :
+       {"gas solver 'gas': the pressure did not converge at gas step 1 (t = 2.5e-05 s) after 1 iterations: "
+        "the largest change ",
+        " Pa is in cell (", ", 0, ",
+        "), above tolerance x p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }

@@ -128,11 +128,12 @@ TEST(HarmonicOscillator, VelocityVerletKeepsEnergyBoundedOverManyPeriods) {
   const double r = 1e-3, m = 2525.0 * 4.0 / 3.0 * M_PI * r * r * r;
   const double w = 2 * M_PI / 0.1, k = m * w * w;
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "simulation: {time_step: 1e-3, end_time: 20}\nspecies: {glass: {density: 2525}}\n"
-                "components:\n  spring: {type: harmonic_spring, stiffness: %.17g}\n  integrator: {type: velocity_verlet}\n"
-                "  p: {type: particle_list, particles: [{species: glass, radius: 1 mm, position: [0.01, 0, 0]}]}\n",
-                k);
+  std::snprintf(
+      buf, sizeof buf,
+      "simulation: {time_step: 1e-3, end_time: 20}\nspecies: {glass: {density: 2525}}\n"
+      "components:\n  spring: {type: harmonic_spring, stiffness: %.17g}\n  integrator: {type: velocity_verlet}\n"
+      "  p: {type: particle_list, particles: [{species: glass, radius: 1 mm, position: [0.01, 0, 0]}]}\n",
+      k);
   auto b = gftest::build(buf);
   const double e0 = 0.5 * k * 0.01 * 0.01;
   double worst = 0;

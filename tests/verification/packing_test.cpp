@@ -14,14 +14,16 @@ using namespace granflow;
 namespace {
 std::string bed(const std::string& arrangement, const std::string& groups, double end, const std::string& extra = "",
                 const std::string& sim_extra = "") {
-  return "simulation: {time_step: 2e-6, end_time: " + std::to_string(end) + ", seed: 5" + sim_extra + "}\n"
+  return "simulation: {time_step: 2e-6, end_time: " + std::to_string(end) + ", seed: 5" + sim_extra +
+         "}\n"
          "species: {glass: {density: 2525}, bronze: {density: 8900}}\n"
          "components:\n"
          "  gravity: {type: gravity}\n"
          "  box: {type: box, hi: [1.5 mm, 1.5 mm, 6 mm]}\n"
-         "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.3, tangential_restitution: 0.3, friction: 0.1}\n"
-         "  integrator: {type: velocity_verlet}\n" + extra +
-         "  fill:\n    type: random_mixed\n    arrangement: " + arrangement +
+         "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.3, tangential_restitution: 0.3, "
+         "friction: 0.1}\n"
+         "  integrator: {type: velocity_verlet}\n" +
+         extra + "  fill:\n    type: random_mixed\n    arrangement: " + arrangement +
          "\n    region_min: [0, 0, 0]\n    region_max: [1.5 mm, 1.5 mm, 6 mm]\n    groups:\n" + groups;
 }
 const char* kGroups =
@@ -57,8 +59,10 @@ TEST(RandomMixed, LayeredStacksGroupsInListOrder) {
   const auto& P = b->sim->state().particles;
   double top_glass = 0, bottom_bronze = 1;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    if (P.species()[i] == 0) top_glass = std::max(top_glass, P.position()[i].z() + P.radius()[i]);
-    else bottom_bronze = std::min(bottom_bronze, P.position()[i].z() - P.radius()[i]);
+    if (P.species()[i] == 0)
+      top_glass = std::max(top_glass, P.position()[i].z() + P.radius()[i]);
+    else
+      bottom_bronze = std::min(bottom_bronze, P.position()[i].z() - P.radius()[i]);
   }
   EXPECT_LE(top_glass, bottom_bronze + 1e-12);
 }
@@ -78,7 +82,8 @@ TEST(RandomMixed, SaysSoWhenTheParticlesDoNotFit) {
 // The box here is the vibrating one (Gamma = 11): had it moved while the bed
 // settled, the bed would never have come to rest.
 TEST(Settling, APolydisperseBedSettlesToARandomPacking) {
-  std::string yaml = bed("mixed", kGroups, 4e-6, "", ", settle: {max_time: 0.3 s, speed: 2 mm/s, check_interval: 2 ms}");
+  std::string yaml =
+      bed("mixed", kGroups, 4e-6, "", ", settle: {max_time: 0.3 s, speed: 2 mm/s, check_interval: 2 ms}");
   const std::string still = "box: {type: box, hi: [1.5 mm, 1.5 mm, 6 mm]}";
   yaml.replace(yaml.find(still), still.size(),
                "box: {type: vibrating_box, hi: [1.5 mm, 1.5 mm, 6 mm], frequency: 55 Hz, gamma: 11}");
@@ -92,7 +97,7 @@ TEST(Settling, APolydisperseBedSettlesToARandomPacking) {
       fastest = std::max(fastest, P.velocity()[i].norm() + P.angular_velocity()[i].norm());
       lowest = std::min(lowest, P.position()[i].z() - P.radius()[i]);
     }
-    EXPECT_EQ(fastest, 0.0);        // put at rest
+    EXPECT_EQ(fastest, 0.0);         // put at rest
     EXPECT_NEAR(lowest, 0.0, 5e-6);  // on the floor at its start position (A sin 0 = 0), overlap < 5 um
   }
   const auto& P = b->sim->state().particles;
@@ -125,7 +130,9 @@ TEST(Settling, ABedStillMovingAtMaxTimeIsARunError) {
   } catch (const RunError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("the bed did not come to rest within simulation: settle: max_time = 0.002 s (1000 steps): the "
-                     "fastest particle still moves at "), std::string::npos) << m;
+                     "fastest particle still moves at "),
+              std::string::npos)
+        << m;
     EXPECT_NE(m.find("above settle.speed = 0.001 m/s; raise max_time"), std::string::npos) << m;
   }
 }

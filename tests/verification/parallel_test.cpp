@@ -16,8 +16,8 @@ namespace {
 // pairs across block boundaries from the first steps.
 std::string agitated_bed(int threads, int steps = 1000) {
   return R"(
-simulation: {time_step: 2e-6 s, end_time: )" + std::to_string(steps * 2e-6) + R"( s, seed: 5, threads: )" +
-         std::to_string(threads) + R"(}
+simulation: {time_step: 2e-6 s, end_time: )" +
+         std::to_string(steps * 2e-6) + R"( s, seed: 5, threads: )" + std::to_string(threads) + R"(}
 species:
   glass: {density: 2525 kg/m^3}
 components:
@@ -59,7 +59,8 @@ Outcome run(int threads, int steps = 1000) {
   }
   for (const auto& blk : st.neighbors.blocks()) {
     if (blk.pair_end > blk.pair_begin) ++o.blocks_with_pairs;
-    for (std::size_t k = blk.pair_begin; k < blk.pair_end; ++k) o.crossing += st.neighbors.second()[k] >= blk.particle_end;
+    for (std::size_t k = blk.pair_begin; k < blk.pair_end; ++k)
+      o.crossing += st.neighbors.second()[k] >= blk.particle_end;
   }
   return o;
 }

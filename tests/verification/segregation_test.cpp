@@ -124,9 +124,12 @@ TEST(Segregation, FinalStateTimeOnASyntheticHistory) {
     const double t = 0.1 * k;
     double m;
     seg::Position p;
-    if (t < 2) m = 1.0, p = seg::Position::mixed;
-    else if (t < 3) m = 1.0 - (t - 2) * 0.9, p = seg::Position::top;
-    else m = 0.05 + 0.02 * std::sin(7.0 * k), p = seg::Position::top;
+    if (t < 2)
+      m = 1.0, p = seg::Position::mixed;
+    else if (t < 3)
+      m = 1.0 - (t - 2) * 0.9, p = seg::Position::top;
+    else
+      m = 0.05 + 0.02 * std::sin(7.0 * k), p = seg::Position::top;
     if (k == 40) m = 0.5;
     h.push_back({t, m, p});
   }
@@ -147,8 +150,12 @@ std::string scene(const std::string& arrangement_groups, const std::string& seg_
          "components:\n"
          "  box: {type: box, lo: [0, 0, 0], hi: [2 mm, 2 mm, 4 mm]}\n"
          "  fill: {type: random_mixed, region_min: [0.1 mm, 0.1 mm, 0.1 mm], region_max: [1.9 mm, 1.9 mm, 3 mm],\n"
-         "         " + arrangement_groups + "}\n"
-         "  seg: {type: segregation, every: 5" + seg_block + "}\n"
+         "         " +
+         arrangement_groups +
+         "}\n"
+         "  seg: {type: segregation, every: 5" +
+         seg_block +
+         "}\n"
          "  integrator: {type: velocity_verlet}\n";
 }
 double published(gftest::Built& b, const std::string& name) {
@@ -159,8 +166,10 @@ double published(gftest::Built& b, const std::string& name) {
 }  // namespace
 
 TEST(Segregation, PublishesThroughTheChannelInAScene) {
-  auto b = gftest::build(scene("arrangement: layered, groups: [{species: glass, count: 600, radius: 55 um}, "
-                               "{species: bronze, count: 200, radius: 55 um}]", ", bins: 8"));
+  auto b =
+      gftest::build(scene("arrangement: layered, groups: [{species: glass, count: 600, radius: 55 um}, "
+                          "{species: bronze, count: 200, radius: 55 um}]",
+                          ", bins: 8"));
   b->sim->advance(5);
   EXPECT_EQ(published(*b, "seg.heavy_position"), 3.0) << "bronze on top";
   EXPECT_LT(published(*b, "seg.mixing_index"), 0.2);
@@ -175,15 +184,18 @@ TEST(Segregation, PublishesThroughTheChannelInAScene) {
   EXPECT_GT(v[1].values[7], 0.0);
   EXPECT_EQ(v[1].values[0], 0.0);
 
-  auto m = gftest::build(scene("arrangement: mixed, groups: [{species: glass, count: 600, radius: 55 um}, "
-                               "{species: bronze, count: 200, radius: 55 um}]", ", bins: 8, heavy_species: bronze"));
+  auto m =
+      gftest::build(scene("arrangement: mixed, groups: [{species: glass, count: 600, radius: 55 um}, "
+                          "{species: bronze, count: 200, radius: 55 um}]",
+                          ", bins: 8, heavy_species: bronze"));
   m->sim->advance(5);
   EXPECT_EQ(published(*m, "seg.heavy_position"), 0.0) << "mixed";
   EXPECT_GT(published(*m, "seg.mixing_index"), 0.85);
 }
 
 TEST(Segregation, BadInputIsRefusedAtTheParameter) {
-  const std::string groups = "groups: [{species: glass, count: 10, radius: 55 um}, {species: bronze, count: 10, radius: 55 um}]";
+  const std::string groups =
+      "groups: [{species: glass, count: 10, radius: 55 um}, {species: bronze, count: 10, radius: 55 um}]";
   auto message = [&](const std::string& block) {
     try {
       gftest::build(scene(groups, block));
@@ -204,16 +216,18 @@ TEST(Segregation, BadInputIsRefusedAtTheParameter) {
   EXPECT_NE(e.find("bed_bottom"), std::string::npos) << e;
   // One species only.
   try {
-    gftest::build("simulation: {time_step: 1e-6, end_time: 1e-5}\nspecies: {glass: {density: 2525}}\n"
-                  "components:\n  seg: {type: segregation}\n");
+    gftest::build(
+        "simulation: {time_step: 1e-6, end_time: 1e-5}\nspecies: {glass: {density: 2525}}\n"
+        "components:\n  seg: {type: segregation}\n");
     ADD_FAILURE() << "one species must be refused";
   } catch (const InputError& e1) {
     EXPECT_NE(std::string(e1.what()).find("at least two species"), std::string::npos) << e1.what();
   }
   // Equal densities: the heavy one must be named.
   try {
-    gftest::build("simulation: {time_step: 1e-6, end_time: 1e-5}\nspecies: {a: {density: 2525}, b: {density: 2525}}\n"
-                  "components:\n  seg: {type: segregation}\n");
+    gftest::build(
+        "simulation: {time_step: 1e-6, end_time: 1e-5}\nspecies: {a: {density: 2525}, b: {density: 2525}}\n"
+        "components:\n  seg: {type: segregation}\n");
     ADD_FAILURE() << "equal densities must be refused";
   } catch (const InputError& e1) {
     EXPECT_NE(std::string(e1.what()).find("equally dense"), std::string::npos) << e1.what();

@@ -16,13 +16,15 @@ TEST(StartInsideWalls, ParticlesThroughAWallAtTheStartAreRefusedNamingTheInserte
   gftest::TempDir dir;
   const std::string out = (dir.path() / "out").string();
   const std::string yaml =
-      "simulation: {time_step: 1e-6, end_time: 1e-5, output: " + out + "}\n"
+      "simulation: {time_step: 1e-6, end_time: 1e-5, output: " + out +
+      "}\n"
       "species: {glass: {density: 2525}}\n"
       "components:\n"
       "  box: {type: vibrating_box, hi: [1 mm, 1 mm, 10 mm], frequency: 55 Hz, gamma: 11, phase: -1.5707963267948966}\n"
       "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.9}\n"
       "  integrator: {type: velocity_verlet}\n"
-      "  bed: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0.5 mm, 0.5 mm, 9.5 mm]}]}\n";
+      "  bed: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0.5 mm, 0.5 mm, 9.5 "
+      "mm]}]}\n";
   try {
     auto b = gftest::build(yaml);
     b->sim->run();

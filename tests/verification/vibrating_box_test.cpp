@@ -26,10 +26,12 @@ double lift_off_phase(double gamma, double cycles) {
                 "species: {glass: {density: 2525}}\n"
                 "components:\n"
                 "  gravity: {type: gravity}\n"
-                "  shaker: {type: vibrating_box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 20 mm], frequency: 55 Hz, gamma: %.17g}\n"
+                "  shaker: {type: vibrating_box, lo: [-1 mm, -1 mm, 0], hi: [1 mm, 1 mm, 20 mm], frequency: 55 Hz, "
+                "gamma: %.17g}\n"
                 "  contact: {type: linear_spring_dashpot, stiffness: %.17g, restitution: 0.3}\n"
                 "  integrator: {type: velocity_verlet}\n"
-                "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, %.17g], velocity: [0, 0, %.17g]}]}\n",
+                "  p: {type: particle_list, particles: [{species: glass, radius: 55 um, position: [0, 0, %.17g], "
+                "velocity: [0, 0, %.17g]}]}\n",
                 cycles / f, gamma, k, r - m * g / k, A * w);
   auto b = gftest::build(buf);
   const auto steps = b->sim->settings().steps;
@@ -58,6 +60,4 @@ TEST(VibratingBox, ParticleLeavesTheFloorWhereTheFloorOutAcceleratesGravity) {
   }
 }
 
-TEST(VibratingBox, BelowGammaOneTheParticleStaysOnTheFloor) {
-  EXPECT_LT(lift_off_phase(0.8, 2.0), 0.0);
-}
+TEST(VibratingBox, BelowGammaOneTheParticleStaysOnTheFloor) { EXPECT_LT(lift_off_phase(0.8, 2.0), 0.0); }

@@ -65,7 +65,10 @@ class CheckpointReader {
   // `output_dir` is the folder the restarted run writes to (where a writer finds its files).
   CheckpointReader(const CheckpointData& data, std::string prefix, std::string file, std::string owner,
                    std::filesystem::path output_dir = {})
-      : data_(data), prefix_(std::move(prefix)), file_(std::move(file)), owner_(std::move(owner)),
+      : data_(data),
+        prefix_(std::move(prefix)),
+        file_(std::move(file)),
+        owner_(std::move(owner)),
         output_dir_(std::move(output_dir)) {}
   bool has(const std::string& key) const;
   double number(const std::string& key) const;

@@ -36,16 +36,16 @@ struct RunSettings {
   // starts at start_time. Refused (a run error) if that takes over max_time.
   struct Settle {
     bool enabled = false;
-    double max_time = 0;        // [s] of settling at most
-    double speed = 1e-3;        // [m/s] the bed is at rest when every particle is slower
+    double max_time = 0;             // [s] of settling at most
+    double speed = 1e-3;             // [m/s] the bed is at rest when every particle is slower
     std::int64_t check_every = 100;  // steps between checks (from check_interval)
   } settle;
   // Checkpoints (simulation: checkpoint): every `every` steps and/or every
   // `wall_interval` seconds of wall-clock time, and one at the end; the last
   // `keep` are kept. Off when neither rate is set.
   struct Checkpoint {
-    std::int64_t every = 0;      // steps between checkpoints (0: none by steps)
-    double wall_interval = 0;    // [s] of wall-clock time between checkpoints (0: none by wall time)
+    std::int64_t every = 0;    // steps between checkpoints (0: none by steps)
+    double wall_interval = 0;  // [s] of wall-clock time between checkpoints (0: none by wall time)
     int keep = 2;
     bool at_end = true;
     bool enabled() const { return every > 0 || wall_interval > 0; }
@@ -67,16 +67,16 @@ struct RunSettings {
 struct RunContext {
   State& state;
   const RunSettings& settings;
-  double time = 0;         // see stages.hpp for which time a stage sees
+  double time = 0;  // see stages.hpp for which time a stage sees
   // The time the particle velocities belong to. Equal to `time`, except in
   // pre_force..post_force after a split integrator's drift: velocity Verlet
   // evaluates forces with x_{n+1} and v_{n+1/2}, so a moving wall's velocity
   // must be taken at t_{n+1/2} (else a dashpot sees a spurious relative
   // velocity a dt / 2 and glues particles to an accelerating wall).
   double velocity_time = 0;
-  double dt = 0;           // the particle time step
-  std::int64_t step = 0;   // completed steps so far
-  std::mt19937_64& rng;    // the run's seeded generator
+  double dt = 0;          // the particle time step
+  std::int64_t step = 0;  // completed steps so far
+  std::mt19937_64& rng;   // the run's seeded generator
   bool quiet = false;
   // True while the bed settles before the run: time-dependent boundaries
   // hold their start position and are at rest; nothing is written.
@@ -107,10 +107,10 @@ struct StepLimit {
 // machine (or the user's config) allows. Components are asked in order,
 // insertion first, so a writer sees the particle count it will write.
 struct ResourcePlan {
-  double particles = 0;     // particles the insertion components will add
-  double grid_cells = 0;    // gas grid cells
-  double memory_bytes = 0;  // a component's own memory (the core adds its per-particle share)
-  double disk_bytes = 0;    // what the run will write
+  double particles = 0;                               // particles the insertion components will add
+  double grid_cells = 0;                              // gas grid cells
+  double memory_bytes = 0;                            // a component's own memory (the core adds its per-particle share)
+  double disk_bytes = 0;                              // what the run will write
   std::vector<std::string> memory_items, disk_items;  // what each figure is, for the message
   void add_memory(double bytes, std::string what) { memory_bytes += bytes, memory_items.push_back(std::move(what)); }
   void add_disk(double bytes, std::string what) { disk_bytes += bytes, disk_items.push_back(std::move(what)); }

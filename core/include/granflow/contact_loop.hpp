@@ -30,10 +30,10 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "the contact loop reads Vec3 a
 // What a law sees of a contact (the direction and the tangential motion are
 // the loop's business: a law gives magnitudes and coefficients).
 struct ContactKinematics {
-  double delta;   // overlap > 0
-  double vn;      // normal relative velocity (negative while approaching)
-  double m_eff;   // collisional effective mass
-  double r_eff;   // r_i r_j / (r_i + r_j), or r_i at a wall
+  double delta;  // overlap > 0
+  double vn;     // normal relative velocity (negative while approaching)
+  double m_eff;  // collisional effective mass
+  double r_eff;  // r_i r_j / (r_i + r_j), or r_i at a wall
 };
 
 struct ContactCoefficients {
@@ -47,8 +47,10 @@ struct ContactCoefficients {
 // tangential spring) at setup, with the law's `skin` parameter or, when the
 // scene leaves it out, 0.2 of the largest particle diameter.
 inline void request_neighbors(State& st, const Parameters& p) {
-  if (p.has("skin")) st.neighbors.request(p.number("skin"));
-  else st.neighbors.request_relative(0.2);
+  if (p.has("skin"))
+    st.neighbors.request(p.number("skin"));
+  else
+    st.neighbors.request_relative(0.2);
   if (st.contact_history.width() < 3) st.contact_history.set_width(3);
 }
 
@@ -78,9 +80,9 @@ inline SpeciesExtremes species_extremes(const State& st) {
 //   xi <- xi + v_t dt;  F_t = -k_t xi - eta_t v_t
 //   |F_t| > mu |F_n|:  F_t <- mu |F_n| F_t / |F_t|,  xi <- -(F_t + eta_t v_t) / k_t
 //   mu = 0: no force and no spring.
-[[gnu::always_inline]] inline void tangential_force(const ContactCoefficients& c, double nx, double ny, double nz, double vtx, double vty,
-                             double vtz, double dt, double& h0, double& h1, double& h2, double& fx, double& fy,
-                             double& fz) {
+[[gnu::always_inline]] inline void tangential_force(const ContactCoefficients& c, double nx, double ny, double nz,
+                                                    double vtx, double vty, double vtz, double dt, double& h0,
+                                                    double& h1, double& h2, double& fx, double& fy, double& fz) {
   const double len2 = h0 * h0 + h1 * h1 + h2 * h2;
   const double xn = h0 * nx + h1 * ny + h2 * nz;
   double x0 = h0 - xn * nx, x1 = h1 - xn * ny, x2 = h2 - xn * nz;
@@ -122,14 +124,14 @@ struct ContactScratch {
   // One batch of touching pairs in structure-of-arrays form: gathered, then
   // computed in a loop without gathers or branches (SIMD), then scattered.
   struct alignas(64) Batch {
-    double dx[kBatch], dy[kBatch], dz[kBatch];        // x_i - x_j
-    double vx[kBatch], vy[kBatch], vz[kBatch];        // v_i - v_j
-    double wx[kBatch], wy[kBatch], wz[kBatch];        // r_i w_i + r_j w_j
+    double dx[kBatch], dy[kBatch], dz[kBatch];  // x_i - x_j
+    double vx[kBatch], vy[kBatch], vz[kBatch];  // v_i - v_j
+    double wx[kBatch], wy[kBatch], wz[kBatch];  // r_i w_i + r_j w_j
     double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];
-    double h0[kBatch], h1[kBatch], h2[kBatch];        // tangential spring, updated in place
-    double fx[kBatch], fy[kBatch], fz[kBatch];        // force on i
-    double tx[kBatch], ty[kBatch], tz[kBatch];        // n x F_t
-    int coef[kBatch];                                 // index into the law's coefficient table
+    double h0[kBatch], h1[kBatch], h2[kBatch];  // tangential spring, updated in place
+    double fx[kBatch], fy[kBatch], fz[kBatch];  // force on i
+    double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
+    int coef[kBatch];                           // index into the law's coefficient table
   };
   struct alignas(64) Block {
     std::vector<std::uint32_t> inner;  // the touching pairs
@@ -152,7 +154,8 @@ struct ContactScratch {
 // (dx, dy, dz) is x_i - x_j; for walls (kWall) it is the wall's unit normal,
 // rj holds the overlap, the wall's mass is infinite and its radius zero.
 template <class Law, bool kWall, class Coef>
-[[gnu::always_inline]] inline void contact_batch(ContactScratch::Batch& B, const Coef* coef, std::size_t count, double dt) {
+[[gnu::always_inline]] inline void contact_batch(ContactScratch::Batch& B, const Coef* coef, std::size_t count,
+                                                 double dt) {
   const int* ci = B.coef;
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
@@ -375,7 +378,8 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
         }
       }
       touching[i] = bits;
-      for (; bits; bits &= bits - 1) sc.touching.push_back((std::uint64_t{i} << 6) | static_cast<std::uint64_t>(__builtin_ctzll(bits)));
+      for (; bits; bits &= bits - 1)
+        sc.touching.push_back((std::uint64_t{i} << 6) | static_cast<std::uint64_t>(__builtin_ctzll(bits)));
     }
     ContactScratch::Batch& B = sc.batch;
     const std::size_t total = sc.touching.size();

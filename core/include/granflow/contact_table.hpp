@@ -39,7 +39,10 @@ class ContactTable {
   using Make = std::function<Coef(const Input&)>;
 
   ContactTable(const Parameters& p, const SpeciesTable& species, Input base, Read read, Make make)
-      : params_(p), base_(std::move(base)), read_(std::move(read)), make_(std::move(make)),
+      : params_(p),
+        base_(std::move(base)),
+        read_(std::move(read)),
+        make_(std::move(make)),
         ns_(static_cast<std::size_t>(species.size())) {
     pair_.assign(ns_ * ns_, make_(base_));
     if (!p.has("pairs")) return;
@@ -54,7 +57,9 @@ class ContactTable {
   }
 
   const Input& base() const { return base_; }
-  const Coef& pair(int si, int sj) const { return pair_[static_cast<std::size_t>(si) * ns_ + static_cast<std::size_t>(sj)]; }
+  const Coef& pair(int si, int sj) const {
+    return pair_[static_cast<std::size_t>(si) * ns_ + static_cast<std::size_t>(sj)];
+  }
   // The pair table as the contact loop reads it: entry pair_index(si, sj).
   const Coef* pair_table() const { return pair_.data(); }
   int pair_index(int si, int sj) const { return si * static_cast<int>(ns_) + sj; }

@@ -23,8 +23,8 @@
 // hdf5 writer stores each as a 2-D extendible dataset [row][entry]; the
 // scalar_series CSV leaves them out (a CSV row holds scalars).
 //
-//   h_ = ctx.state.diagnostics.declare_vector(b.instance, "profile_bronze", "", 20, "volume fraction per bin", centres);
-//   ctx.state.diagnostics.publish_vector(h_, ctx.time, values);   // values.size() == 20
+//   h_ = ctx.state.diagnostics.declare_vector(b.instance, "profile_bronze", "", 20, "volume fraction per bin",
+//   centres); ctx.state.diagnostics.publish_vector(h_, ctx.time, values);   // values.size() == 20
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -35,10 +35,10 @@
 namespace granflow {
 
 struct DiagnosticSeries {
-  std::string source;    // instance name of the publishing component
-  std::string quantity;  // [A-Za-z0-9_]+, e.g. "mixing_index"
-  std::string unit;      // SI unit expression ("J", "m", "" = dimensionless)
-  std::string doc;       // one line for people reading the file
+  std::string source;                                       // instance name of the publishing component
+  std::string quantity;                                     // [A-Za-z0-9_]+, e.g. "mixing_index"
+  std::string unit;                                         // SI unit expression ("J", "m", "" = dimensionless)
+  std::string doc;                                          // one line for people reading the file
   double time = std::numeric_limits<double>::quiet_NaN();   // time of the latest value
   double value = std::numeric_limits<double>::quiet_NaN();  // NaN until the first publish
   std::int64_t count = 0;                                   // values published so far
@@ -50,7 +50,7 @@ struct DiagnosticVector {
   std::string source, quantity, unit, doc;
   std::vector<double> coordinates;  // one per entry (e.g. bin centres), or empty
   double time = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> values;       // fixed length; NaN until the first publish
+  std::vector<double> values;  // fixed length; NaN until the first publish
   std::int64_t count = 0;
   std::string name() const { return source + "." + quantity; }
 };

@@ -19,8 +19,7 @@ struct SourceLocation {
 // A problem with what the user wrote: scenario, parameter, unit, command line.
 class InputError : public std::runtime_error {
  public:
-  InputError(SourceLocation where, std::string message, std::string component = {},
-             std::string parameter = {});
+  InputError(SourceLocation where, std::string message, std::string component = {}, std::string parameter = {});
   // Out of line on purpose: the vtable and type_info then live in the core
   // only, so an error thrown by plugin code stays valid after the plugin is
   // unloaded during stack unwinding.

@@ -48,15 +48,15 @@ struct State;
 
 // Names of the standard fields, all cell-centred on the lab-fixed grid.
 namespace gas_field {
-inline constexpr const char* kVoidage = "voidage";                    // eps [-]
-inline constexpr const char* kVelocity = "gas_velocity";              // u [m/s], 3 components
-inline constexpr const char* kPressure = "pressure";                  // p [Pa]
-inline constexpr const char* kPressureGradient = "pressure_gradient"; // grad p [Pa/m], 3
-inline constexpr const char* kDensity = "gas_density";                // rho_g [kg/m^3]
-inline constexpr const char* kOpenFraction = "open_fraction";         // alpha [-]: share of the cell inside the box
-inline constexpr const char* kDragCoefficient = "drag_coefficient";   // B_c [kg/s]
-inline constexpr const char* kMomentumSource = "drag_source";         // M_c [N], 3
-inline constexpr const char* kDrag = "drag";                          // drag on the particles, per cell [N], 3 (pictures)
+inline constexpr const char* kVoidage = "voidage";                     // eps [-]
+inline constexpr const char* kVelocity = "gas_velocity";               // u [m/s], 3 components
+inline constexpr const char* kPressure = "pressure";                   // p [Pa]
+inline constexpr const char* kPressureGradient = "pressure_gradient";  // grad p [Pa/m], 3
+inline constexpr const char* kDensity = "gas_density";                 // rho_g [kg/m^3]
+inline constexpr const char* kOpenFraction = "open_fraction";          // alpha [-]: share of the cell inside the box
+inline constexpr const char* kDragCoefficient = "drag_coefficient";    // B_c [kg/s]
+inline constexpr const char* kMomentumSource = "drag_source";          // M_c [N], 3
+inline constexpr const char* kDrag = "drag";  // drag on the particles, per cell [N], 3 (pictures)
 }  // namespace gas_field
 
 // Indices of the standard fields in a GridFields.
@@ -87,7 +87,8 @@ void cell_weights(const GridSpec& spec, const Vec3& x, const std::uint32_t* merg
 // Per cell, the cell its particle quantities go to: itself when its open
 // fraction is at least `min_open`, else the nearest cell of its column (same
 // x and y, along z) that is; a column without one keeps its own cells.
-void merge_cut_cells(const GridSpec& spec, const double* open_fraction, double min_open, std::vector<std::uint32_t>& merge);
+void merge_cut_cells(const GridSpec& spec, const double* open_fraction, double min_open,
+                     std::vector<std::uint32_t>& merge);
 
 // What a drag closure sees for one particle (SPEC §4).
 struct DragInput {
@@ -113,10 +114,10 @@ class DragClosure {
 // setup; the particles still see a solid wall there.
 struct GasBoundary {
   enum class Kind { pressure, inflow };
-  std::string wall;       // "z_lo" or "z_hi"
+  std::string wall;  // "z_lo" or "z_hi"
   Kind kind = Kind::pressure;
-  double value = 0;       // the pressure [Pa], or the superficial velocity into the box [m/s]
-  std::string instance;   // the component, for errors
+  double value = 0;         // the pressure [Pa], or the superficial velocity into the box [m/s]
+  std::string instance;     // the component, for errors
   SourceLocation location;  // its block in the scene
 };
 
@@ -140,7 +141,7 @@ struct GasCoupling {
   // Cut cells below this open fraction lend their particles to a neighbour.
   double min_open_fraction = 0.5;
   const DragClosure* closure = nullptr;
-  std::string closure_instance;  // for errors: two closures in one scene
+  std::string closure_instance;         // for errors: two closures in one scene
   std::vector<GasBoundary> boundaries;  // porous plates; none: a closed box
   // Per particle: the gas force (drag + pressure gradient) of the last gas
   // step, held between gas steps; empty without gas. Follows reorders.

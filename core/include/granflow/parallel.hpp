@@ -20,8 +20,9 @@ void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void
 template <class F>
 void parallel_blocks(int blocks, int threads, F&& f) {
   using Fn = std::remove_reference_t<F>;
-  parallel_for_blocks(blocks, threads, [](void* c, int b) { (*static_cast<Fn*>(c))(b); },
-                      const_cast<void*>(static_cast<const void*>(&f)));
+  parallel_for_blocks(
+      blocks, threads, [](void* c, int b) { (*static_cast<Fn*>(c))(b); },
+      const_cast<void*>(static_cast<const void*>(&f)));
 }
 
 // Block b of `blocks` contiguous, near-equal parts of [0, n).

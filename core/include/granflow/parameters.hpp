@@ -51,16 +51,16 @@ struct ParamSpec {
   // Fluent declaration.
   ParamSpec& with_unit(std::string u);
   ParamSpec& make_required();
-  ParamSpec& default_number(double v);   // in SI
+  ParamSpec& default_number(double v);  // in SI
   ParamSpec& default_integer(long long v);
   ParamSpec& default_bool(bool v);
   ParamSpec& default_string(std::string v);
   ParamSpec& default_vec3(const Vec3& v);
   ParamSpec& default_numbers(std::vector<double> v);
-  ParamSpec& at_least(double v);         // min, inclusive
-  ParamSpec& above(double v);            // min, exclusive
-  ParamSpec& at_most(double v);          // max, inclusive
-  ParamSpec& below(double v);            // max, exclusive
+  ParamSpec& at_least(double v);  // min, inclusive
+  ParamSpec& above(double v);     // min, exclusive
+  ParamSpec& at_most(double v);   // max, inclusive
+  ParamSpec& below(double v);     // max, exclusive
   ParamSpec& items(std::size_t lo, std::size_t hi = static_cast<std::size_t>(-1));
   ParamSpec& describe(std::string d);
 

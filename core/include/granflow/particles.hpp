@@ -69,8 +69,7 @@ class ParticleArrays {
   std::size_t n_ = 0, capacity_ = 0;
   unsigned char* pool_ = nullptr;
   Vec3 *pos_ = nullptr, *vel_ = nullptr, *omega_ = nullptr, *force_ = nullptr, *torque_ = nullptr;
-  double *radius_ = nullptr, *m_grav_ = nullptr, *m_coll_ = nullptr, *m_gas_ = nullptr,
-         *inertia_ = nullptr;
+  double *radius_ = nullptr, *m_grav_ = nullptr, *m_coll_ = nullptr, *m_gas_ = nullptr, *inertia_ = nullptr;
   std::int32_t* species_ = nullptr;
   std::int64_t* id_ = nullptr;
 };

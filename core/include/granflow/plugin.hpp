@@ -27,12 +27,12 @@ struct granflow_plugin_descriptor {  // NOLINT(readability-identifier-naming)
 
 #define GRANFLOW_PLUGIN_ENTRY_SYMBOL "granflow_plugin_entry"
 
-#define GRANFLOW_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER_FN)                                \
-  namespace {                                                                                    \
-  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                               \
-    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, (NAME), (VERSION),    \
-                                              (DESCRIPTION), &(REGISTER_FN)};                    \
-    return &d;                                                                                   \
-  }                                                                                              \
-  }                                                                                              \
+#define GRANFLOW_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER_FN)                                             \
+  namespace {                                                                                                \
+  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                                           \
+    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, (NAME), (VERSION), (DESCRIPTION), \
+                                              &(REGISTER_FN)};                                               \
+    return &d;                                                                                               \
+  }                                                                                                          \
+  }                                                                                                          \
   BOOST_DLL_ALIAS(granflow_plugin_entry_impl, granflow_plugin_entry)

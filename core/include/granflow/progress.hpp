@@ -15,8 +15,7 @@ namespace granflow {
 class Progress {
  public:
   // Reads GRANFLOW_PROGRESS_INTERVAL (seconds > 0); a bad value is an InputError.
-  Progress(bool enabled, double start_time, double end_time, std::int64_t steps,
-           std::FILE* out = stderr);
+  Progress(bool enabled, double start_time, double end_time, std::int64_t steps, std::FILE* out = stderr);
   // Starts the clock (the step loop's): rate and time left are measured from
   // here and from `first_step` (the checkpoint's step in a restarted run).
   void begin(std::size_t particles, std::int64_t first_step = 0);

@@ -17,8 +17,8 @@ struct PluginProvenance {
 };
 
 struct RunInfo {
-  std::string scenario_file;  // the file the scene was read from
-  std::string scenario_text;  // the resolved scene (after extends/include), as in scenario.resolved.yaml
+  std::string scenario_file;              // the file the scene was read from
+  std::string scenario_text;              // the resolved scene (after extends/include), as in scenario.resolved.yaml
   std::vector<PluginProvenance> plugins;  // the plugins loaded for the scene, in load order
   std::uint64_t seed = 0;
   std::string version;     // granflow version

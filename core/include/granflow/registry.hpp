@@ -17,8 +17,8 @@ namespace granflow {
 
 // The families a component may belong to; the builder enforces scene-level
 // rules on some (exactly one integrator for a scene with particles).
-inline const std::vector<std::string> kComponentFamilies{
-    "integrator", "force", "contact", "drag", "boundary", "insertion", "gas", "analysis", "output"};
+inline const std::vector<std::string> kComponentFamilies{"integrator", "force", "contact",  "drag",  "boundary",
+                                                         "insertion",  "gas",   "analysis", "output"};
 
 using ComponentPtr = std::shared_ptr<Component>;
 

@@ -23,8 +23,8 @@
 namespace granflow {
 
 struct Scenario {
-  std::filesystem::path file;               // the file named on the command line
-  YNode root;                               // after extends/include
+  std::filesystem::path file;                // the file named on the command line
+  YNode root;                                // after extends/include
   std::vector<std::filesystem::path> files;  // every file read, in order
 };
 
@@ -32,8 +32,7 @@ struct Scenario {
 // (unreadable file, malformed YAML, include cycle, bad include entry).
 Scenario load_scenario(const std::filesystem::path& file);
 // The same for text already in memory; includes resolve against `base_dir`.
-Scenario load_scenario_text(const std::string& text, const std::string& name,
-                            const std::filesystem::path& base_dir);
+Scenario load_scenario_text(const std::string& text, const std::string& name, const std::filesystem::path& base_dir);
 
 // The schema of the scenario's own sections (simulation, plugins, species and
 // the keys every component block accepts), for validation and the reference.

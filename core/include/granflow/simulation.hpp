@@ -13,9 +13,9 @@ namespace granflow {
 
 struct RunOptions {
   bool quiet = false;
-  bool overwrite = false;                    // also settable in the scenario
-  std::filesystem::path output_override;     // replaces simulation.output
-  int threads = -1;                          // replaces simulation.threads when >= 0
+  bool overwrite = false;                 // also settable in the scenario
+  std::filesystem::path output_override;  // replaces simulation.output
+  int threads = -1;                       // replaces simulation.threads when >= 0
   // Continue from this checkpoint (granflow run SCENE --restart FILE): the
   // scene must be the one that wrote it; the output folder defaults to the
   // checkpoint's folder and may hold the run's files.
@@ -57,8 +57,7 @@ class Simulation {
   void restore(const std::filesystem::path& file);
 
  private:
-  void check_resources(const Scenario& scenario,
-                       const std::vector<std::pair<std::string, const Component*>>& families);
+  void check_resources(const Scenario& scenario, const std::vector<std::pair<std::string, const Component*>>& families);
   void check_output_dir() const;
   void prepare_output_dir();
   void settle();

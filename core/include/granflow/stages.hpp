@@ -49,13 +49,10 @@ using StageMask = std::uint32_t;
 
 const char* stage_name(Stage s);
 inline constexpr std::array<Stage, kStageCount> kAllStages{
-    Stage::setup,     Stage::initial_integrate, Stage::pre_force, Stage::force,
-    Stage::post_force, Stage::integrate,        Stage::gas_step,  Stage::post_step,
-    Stage::output,    Stage::finish};
+    Stage::setup,     Stage::initial_integrate, Stage::pre_force, Stage::force,  Stage::post_force,
+    Stage::integrate, Stage::gas_step,          Stage::post_step, Stage::output, Stage::finish};
 // True for stages that run after the clock advanced within a step.
-constexpr bool after_clock(Stage s) {
-  return s == Stage::gas_step || s == Stage::post_step || s == Stage::output;
-}
+constexpr bool after_clock(Stage s) { return s == Stage::gas_step || s == Stage::post_step || s == Stage::output; }
 std::string stage_mask_text(StageMask m);
 
 }  // namespace granflow

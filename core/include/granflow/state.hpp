@@ -68,7 +68,8 @@ class ContactHistory {
   // The pair list is now (a[k], b[k]), k < n, in the current particle
   // numbering, with `particles` particles: slots whose pair held history (a
   // non-zero value or the contact flag) keep it; returns how many did.
-  std::size_t carry(const std::uint32_t* a, const std::uint32_t* b, std::size_t n, std::size_t particles, int threads = 1);
+  std::size_t carry(const std::uint32_t* a, const std::uint32_t* b, std::size_t n, std::size_t particles,
+                    int threads = 1);
   // The particles were reordered: particle p is now old_to_new[p].
   void renumber(const std::vector<std::uint32_t>& old_to_new);
 
@@ -82,7 +83,8 @@ class ContactHistory {
 
  private:
   bool held(std::size_t slot) const;
-  std::size_t adopt(const std::uint32_t* a, const std::uint32_t* b, std::size_t n, const std::vector<std::size_t>& kept_in);
+  std::size_t adopt(const std::uint32_t* a, const std::uint32_t* b, std::size_t n,
+                    const std::vector<std::size_t>& kept_in);
 
   int width_ = 0;
   std::vector<std::uint32_t> first_, second_;
@@ -100,13 +102,13 @@ struct GridSpec {
   std::array<int, 3> cells{1, 1, 1};
   int dimensions = 3;  // 2: an (x, z) grid, one cell in y
   std::size_t cell_count() const {
-    return static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(cells[1]) *
-           static_cast<std::size_t>(cells[2]);
+    return static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(cells[2]);
   }
   // Cell (i, j, k) is entry i + nx (j + ny k): x fastest.
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(cells[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
+           static_cast<std::size_t>(cells[0]) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
   }
   Vec3 centre(int i, int j, int k) const {
     return origin + Vec3((i + 0.5) * spacing.x(), (j + 0.5) * spacing.y(), (k + 0.5) * spacing.z());
@@ -141,10 +143,10 @@ class GridFields {
 
 // A plane wall: particles touch it from the side its normal points to.
 struct Wall {
-  std::string name;     // e.g. "z_lo"; contact laws take per-wall parameters by name
+  std::string name;  // e.g. "z_lo"; contact laws take per-wall parameters by name
   Vec3 point = Vec3::Zero();
-  Vec3 normal = Vec3::UnitZ();  // unit, pointing into the domain
-  Vec3 velocity = Vec3::Zero(); // enters the contact force
+  Vec3 normal = Vec3::UnitZ();   // unit, pointing into the domain
+  Vec3 velocity = Vec3::Zero();  // enters the contact force
   // Where the wall stands at rest and how far it can move from there either
   // way (a vibrating box: (0, 0, A)), for components that must cover its
   // whole travel (a gas grid); set by the boundary component at setup.
@@ -191,8 +193,7 @@ struct State {
   void reorder(const std::vector<std::uint32_t>& order, int threads = 1);
 
   // Appends one particle; masses from the species' densities and the radius.
-  std::size_t add_particle(int species, double radius, const Vec3& position,
-                           const Vec3& velocity = Vec3::Zero(),
+  std::size_t add_particle(int species, double radius, const Vec3& position, const Vec3& velocity = Vec3::Zero(),
                            const Vec3& angular_velocity = Vec3::Zero());
 };
 
@@ -204,9 +205,15 @@ struct State {
 // scene without gas: the pass then reads nothing more than before.
 struct IntegrationView {
   explicit IntegrationView(State& st)
-      : n(st.particles.size()), x(st.particles.position()), v(st.particles.velocity()),
-        w(st.particles.angular_velocity()), f(st.particles.force()), t(st.particles.torque()),
-        m(st.particles.mass_collision()), I(st.particles.inertia()), s(st.particles.species()),
+      : n(st.particles.size()),
+        x(st.particles.position()),
+        v(st.particles.velocity()),
+        w(st.particles.angular_velocity()),
+        f(st.particles.force()),
+        t(st.particles.torque()),
+        m(st.particles.mass_collision()),
+        I(st.particles.inertia()),
+        s(st.particles.species()),
         acc(st.species_acceleration.data()),
         fg(st.gas.force.size() == st.particles.size() && n > 0 ? st.gas.force.data() : nullptr),
         mg(st.particles.mass_gas()) {}

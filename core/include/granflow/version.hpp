@@ -13,6 +13,6 @@
 
 namespace granflow {
 inline constexpr int kPluginApiVersion = GRANFLOW_CORE_PLUGIN_API_VERSION;  // what this core accepts
-const char* version_string();                // "0.1.0"
-const char* build_id();                      // git revision at build time, "-dirty" if tracked files differ
+const char* version_string();                                               // "0.1.0"
+const char* build_id();  // git revision at build time, "-dirty" if tracked files differ
 }  // namespace granflow

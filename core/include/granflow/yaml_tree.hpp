@@ -16,10 +16,10 @@ namespace granflow {
 struct YNode {
   enum class Kind { Null, Scalar, Sequence, Map };
   Kind kind = Kind::Null;
-  std::string scalar;                 // Scalar
-  std::vector<YNode> items;           // Sequence
+  std::string scalar;        // Scalar
+  std::vector<YNode> items;  // Sequence
   struct Entry;
-  std::vector<Entry> entries;         // Map, in document order
+  std::vector<Entry> entries;  // Map, in document order
   SourceLocation location;
 
   bool is_null() const { return kind == Kind::Null; }

@@ -94,33 +94,50 @@ std::string fixed(double v, int digits = 3) {
 class Segregation final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Per-species mean height relative to the bed, vertical volume-fraction profiles, the Lacey mixing "
-                  "index and where the heavy species ends up (top, middle, bottom, mixed), with the time the final "
-                  "state was reached. Publishes INSTANCE.bed_bottom, bed_top [m], mean_height_<species>, "
-                  "mixing_index, heavy_position (0 mixed, 1 bottom, 2 middle, 3 top), final_state_time [s], and the "
-                  "vector series volume_fraction_<species>; prints one summary line at the end of the run and "
-                  "writes segregation.txt. Definitions and thresholds: plugins/analysis/segregation/segregation.cpp.");
+    ParamSchema s(
+        "Per-species mean height relative to the bed, vertical volume-fraction profiles, the Lacey mixing "
+        "index and where the heavy species ends up (top, middle, bottom, mixed), with the time the final "
+        "state was reached. Publishes INSTANCE.bed_bottom, bed_top [m], mean_height_<species>, "
+        "mixing_index, heavy_position (0 mixed, 1 bottom, 2 middle, 3 top), final_state_time [s], and the "
+        "vector series volume_fraction_<species>; prints one summary line at the end of the run and "
+        "writes segregation.txt. Definitions and thresholds: plugins/analysis/segregation/segregation.cpp.");
     s.string("heavy_species").describe("the species whose position is classified (default: the densest by `density`)");
     s.integer("bins").default_integer(20).at_least(1).at_most(100000).describe(
         "height bins of the profiles and the mixing index (a bin should hold a particle diameter or more)");
-    s.enumeration("bed_bottom", {"particles", "floor"}).default_string("particles").describe(
-        "bed bottom: the edge_fraction quantile of the particle bottoms, or the floor wall (the highest wall facing +z)");
-    s.number("edge_fraction").default_number(0.01).at_least(0).below(0.25).describe(
-        "bed top = the (1 - edge_fraction) quantile of the particle tops, bottom the edge_fraction quantile of the bottoms");
-    s.number("mixed_index").default_number(0.9).above(0).at_most(1).describe(
-        "a bed whose Lacey index is at least this is classified mixed");
+    s.enumeration("bed_bottom", {"particles", "floor"})
+        .default_string("particles")
+        .describe(
+            "bed bottom: the edge_fraction quantile of the particle bottoms, or the floor wall (the highest wall "
+            "facing +z)");
+    s.number("edge_fraction")
+        .default_number(0.01)
+        .at_least(0)
+        .below(0.25)
+        .describe(
+            "bed top = the (1 - edge_fraction) quantile of the particle tops, bottom the edge_fraction quantile of the "
+            "bottoms");
+    s.number("mixed_index")
+        .default_number(0.9)
+        .above(0)
+        .at_most(1)
+        .describe("a bed whose Lacey index is at least this is classified mixed");
     s.number("band").default_number(0.1).above(0).describe(
         "the final state is reached when the classification stays and the index stays within this of its final value");
     return s;
   }
-  static StageMask stages() { return bit(Stage::setup) | bit(Stage::post_step) | bit(Stage::output) | bit(Stage::finish); }
+  static StageMask stages() {
+    return bit(Stage::setup) | bit(Stage::post_step) | bit(Stage::output) | bit(Stage::finish);
+  }
   static long long default_every() { return 1000; }
 
   Segregation(const Parameters& p, const BuildContext& b) : instance_(b.instance), params_(p) {
     const SpeciesTable& sp = b.species;
     if (sp.size() < 2)
-      throw InputError(p.block_location(), p.context().what + ": the segregation analysis needs at least two species "
-                                           "(a heavy one and the rest); the scene has " + std::to_string(sp.size()),
+      throw InputError(p.block_location(),
+                       p.context().what +
+                           ": the segregation analysis needs at least two species "
+                           "(a heavy one and the rest); the scene has " +
+                           std::to_string(sp.size()),
                        p.context().component);
     if (p.has("heavy_species")) {
       heavy_ = sp.require(p, "heavy_species");
@@ -130,9 +147,9 @@ class Segregation final : public Component {
         if (sp[s].density > sp[heavy_].density) heavy_ = s;
       for (int s = 0; s < sp.size(); ++s)
         if (s != heavy_ && sp[s].density == sp[heavy_].density)
-          throw p.error("heavy_species", "species '" + sp[s].name + "' and '" + sp[heavy_].name +
-                                             "' are equally dense: name the heavy one (heavy_species: " +
-                                             sp[heavy_].name + ")");
+          throw p.error("heavy_species",
+                        "species '" + sp[s].name + "' and '" + sp[heavy_].name +
+                            "' are equally dense: name the heavy one (heavy_species: " + sp[heavy_].name + ")");
     }
     opt_.heavy = heavy_;
     opt_.species_count = sp.size();
@@ -153,7 +170,7 @@ class Segregation final : public Component {
   void run(Stage stage, RunContext& ctx) override {
     if (stage == Stage::setup) return declare(ctx);
     if (stage == Stage::finish) return finish(ctx);
-    if (ctx.settling || last_step_ == ctx.step) return;  // (post_step and output both due at a step)
+    if (ctx.settling || last_step_ == ctx.step) return;   // (post_step and output both due at a step)
     if (stage == Stage::output && ctx.step != 0) return;  // output only fills the t0 row
     sample(ctx);
   }
@@ -180,7 +197,8 @@ class Segregation final : public Component {
     const auto& t = r.numbers("history_time");
     const auto& m = r.numbers("history_index");
     const auto& pos = r.integers("history_position");
-    if (m.size() != t.size() || pos.size() != t.size()) throw r.error("the segregation history's arrays differ in length");
+    if (m.size() != t.size() || pos.size() != t.size())
+      throw r.error("the segregation history's arrays differ in length");
     history_.clear();
     for (std::size_t k = 0; k < t.size(); ++k) history_.push_back({t[k], m[k], static_cast<seg::Position>(pos[k])});
     last_step_ = r.integer("last_step");
@@ -203,16 +221,15 @@ class Segregation final : public Component {
     index_h_ = d.declare(instance_, "mixing_index", "",
                          "Lacey index over height bins, " + names_[static_cast<std::size_t>(heavy_)] +
                              " against the rest (1 mixed, 0 segregated)");
-    position_h_ = d.declare(instance_, "heavy_position", "",
-                            "where " + names_[static_cast<std::size_t>(heavy_)] +
-                                " is: 0 mixed, 1 bottom, 2 middle (sandwich), 3 top");
+    position_h_ = d.declare(
+        instance_, "heavy_position", "",
+        "where " + names_[static_cast<std::size_t>(heavy_)] + " is: 0 mixed, 1 bottom, 2 middle (sandwich), 3 top");
     since_h_ = d.declare(instance_, "final_state_time", "s", "time since when the current state has held");
     for (std::size_t s = 0; s < names_.size(); ++s)
-      profile_h_.push_back(d.declare_vector(instance_, "volume_fraction_" + quantity_names_[s], "",
-                                            static_cast<std::size_t>(opt_.bins),
-                                            "volume fraction of " + names_[s] +
-                                                " per height bin of the bed (coordinates: relative bin centres)",
-                                            centres));
+      profile_h_.push_back(d.declare_vector(
+          instance_, "volume_fraction_" + quantity_names_[s], "", static_cast<std::size_t>(opt_.bins),
+          "volume fraction of " + names_[s] + " per height bin of the bed (coordinates: relative bin centres)",
+          centres));
   }
 
   // The horizontal cross-section: the side walls when both pairs exist, else the particles' extent.
@@ -245,8 +262,10 @@ class Segregation final : public Component {
       bool found = false;
       for (const auto& w : st.walls)
         if (w.normal.z() > 0.999) opt_.floor = found ? std::max(opt_.floor, w.point.z()) : w.point.z(), found = true;
-      if (!found) throw params_.error("bed_bottom", "`floor` needs a wall facing up (+z), and the scene has none; "
-                                                    "add a box, or use `bed_bottom: particles`");
+      if (!found)
+        throw params_.error("bed_bottom",
+                            "`floor` needs a wall facing up (+z), and the scene has none; "
+                            "add a box, or use `bed_bottom: particles`");
     }
     opt_.area = cross_section(st);
     z_.resize(n);
@@ -272,11 +291,12 @@ class Segregation final : public Component {
     if (history_.empty()) return;
     const double since = seg::final_state_time(history_, band_);
     const std::string heavy = names_[static_cast<std::size_t>(heavy_)];
-    std::string line = "segregation (" + instance_ + "): " + heavy + " " +
-                       (last_.position == seg::Position::mixed ? std::string("mixed")
-                        : last_.position == seg::Position::middle ? std::string("in the middle (sandwich)")
-                                                                   : std::string("at the ") + seg::position_name(last_.position)) +
-                       ", Lacey index " + fixed(last_.mixing_index) + " (1 mixed, 0 segregated); mean heights";
+    std::string line =
+        "segregation (" + instance_ + "): " + heavy + " " +
+        (last_.position == seg::Position::mixed    ? std::string("mixed")
+         : last_.position == seg::Position::middle ? std::string("in the middle (sandwich)")
+                                                   : std::string("at the ") + seg::position_name(last_.position)) +
+        ", Lacey index " + fixed(last_.mixing_index) + " (1 mixed, 0 segregated); mean heights";
     for (std::size_t s = 0; s < names_.size(); ++s)
       line += (s ? ", " : " ") + names_[s] + " " + fixed(last_.mean_height[s]);
     line += " of the bed; final state since t = " + number_text(since) + " s (to t = " + number_text(ctx.time) + " s)";
@@ -286,12 +306,13 @@ class Segregation final : public Component {
     if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return;
     std::ofstream f(ctx.settings.output_file("segregation.txt"));
     f << "# " << line << "\n";
-    f << "instance = " << instance_ << "\nheavy_species = " << heavy << "\noutcome = " << seg::position_name(last_.position)
-      << "\nmixing_index = " << number_text(last_.mixing_index) << "\nfinal_state_time = " << number_text(since)
-      << "\nend_time = " << number_text(ctx.time) << "\n";
+    f << "instance = " << instance_ << "\nheavy_species = " << heavy
+      << "\noutcome = " << seg::position_name(last_.position) << "\nmixing_index = " << number_text(last_.mixing_index)
+      << "\nfinal_state_time = " << number_text(since) << "\nend_time = " << number_text(ctx.time) << "\n";
     for (std::size_t s = 0; s < names_.size(); ++s)
       f << "mean_height_" << quantity_names_[s] << " = " << number_text(last_.mean_height[s]) << "\n";
-    if (!f) throw RunError("component '" + instance_ + "' (segregation): cannot write " + (dir / "segregation.txt").string());
+    if (!f)
+      throw RunError("component '" + instance_ + "' (segregation): cannot write " + (dir / "segregation.txt").string());
   }
 
   std::string instance_;

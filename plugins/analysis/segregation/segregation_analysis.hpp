@@ -19,30 +19,34 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 enum class Position { mixed = 0, bottom = 1, middle = 2, top = 3 };
 inline const char* position_name(Position p) {
   switch (p) {
-    case Position::bottom: return "bottom";
-    case Position::middle: return "middle";
-    case Position::top: return "top";
-    default: return "mixed";
+    case Position::bottom:
+      return "bottom";
+    case Position::middle:
+      return "middle";
+    case Position::top:
+      return "top";
+    default:
+      return "mixed";
   }
 }
 
 struct Options {
   int bins = 20;
-  int heavy = 0;               // species index of the heavy species
+  int heavy = 0;  // species index of the heavy species
   int species_count = 2;
-  double edge_fraction = 0.01; // bed bottom / top: this low / high fraction of particle bottoms / tops
-  bool floor_given = false;    // bottom from a floor wall instead
-  double floor = 0;            // [m]
-  double area = 0;             // [m^2] horizontal cross-section, for volume fractions
-  double mixed_index = 0.9;    // Lacey index at or above which the bed is "mixed"
+  double edge_fraction = 0.01;  // bed bottom / top: this low / high fraction of particle bottoms / tops
+  bool floor_given = false;     // bottom from a floor wall instead
+  double floor = 0;             // [m]
+  double area = 0;              // [m^2] horizontal cross-section, for volume fractions
+  double mixed_index = 0.9;     // Lacey index at or above which the bed is "mixed"
 };
 
 struct Result {
-  double bottom = kNaN, top = kNaN;                 // [m]
-  std::vector<double> mean_height;                  // per species, relative to the bed, NaN when absent
-  std::vector<std::vector<double>> volume_fraction; // [species][bin]
-  double thirds[3] = {kNaN, kNaN, kNaN};            // heavy share of the solids: bottom, middle, top third
-  double heavy_share = kNaN;                        // heavy share of all solids (p)
+  double bottom = kNaN, top = kNaN;                  // [m]
+  std::vector<double> mean_height;                   // per species, relative to the bed, NaN when absent
+  std::vector<std::vector<double>> volume_fraction;  // [species][bin]
+  double thirds[3] = {kNaN, kNaN, kNaN};             // heavy share of the solids: bottom, middle, top third
+  double heavy_share = kNaN;                         // heavy share of all solids (p)
   double mixing_index = kNaN;
   Position position = Position::mixed;
 };
@@ -95,8 +99,7 @@ inline Result analyse(const double* z, const double* r, const std::int32_t* spec
   for (std::size_t s = 0; s < S; ++s) res.mean_height[s] = count[s] > 0 ? sum[s] / count[s] : kNaN;
   const double bin_volume = o.area * height / o.bins;
   for (std::size_t s = 0; s < S; ++s)
-    for (std::size_t k = 0; k < B; ++k)
-      res.volume_fraction[s][k] = bin_volume > 0 ? vol[s * B + k] / bin_volume : kNaN;
+    for (std::size_t k = 0; k < B; ++k) res.volume_fraction[s][k] = bin_volume > 0 ? vol[s * B + k] / bin_volume : kNaN;
 
   // Lacey index over the height bins, the heavy species against the rest.
   const auto h = static_cast<std::size_t>(o.heavy);
@@ -139,8 +142,10 @@ inline Result analyse(const double* z, const double* r, const std::int32_t* spec
     res.position = Position::mixed;
   } else {
     const double b = res.thirds[0], m = res.thirds[1], t = res.thirds[2];
-    if (m > b && m > t && b < p && t < p) res.position = Position::middle;
-    else res.position = t >= b ? Position::top : Position::bottom;
+    if (m > b && m > t && b < p && t < p)
+      res.position = Position::middle;
+    else
+      res.position = t >= b ? Position::top : Position::bottom;
   }
   return res;
 }

@@ -33,12 +33,17 @@ namespace {
 class WallContacts final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Per wall: particles in contact, the closest approach of a particle surface (clearance) and the "
-                  "accumulated contact time in particle-seconds. Publishes INSTANCE.<wall>_contacts, "
-                  "<wall>_clearance [m], <wall>_closest [m] (smallest clearance so far) and <wall>_contact_time [s]; prints one summary line at the end. Shows "
-                  "whether a wall (the lid of a box) takes part in the physics.");
-    s.list("walls", ParamType::String).items(1).describe("the walls to watch, by name (x_lo, ..., z_hi for a box); "
-                                                         "default: all walls of the scene");
+    ParamSchema s(
+        "Per wall: particles in contact, the closest approach of a particle surface (clearance) and the "
+        "accumulated contact time in particle-seconds. Publishes INSTANCE.<wall>_contacts, "
+        "<wall>_clearance [m], <wall>_closest [m] (smallest clearance so far) and <wall>_contact_time [s]; prints one "
+        "summary line at the end. Shows "
+        "whether a wall (the lid of a box) takes part in the physics.");
+    s.list("walls", ParamType::String)
+        .items(1)
+        .describe(
+            "the walls to watch, by name (x_lo, ..., z_hi for a box); "
+            "default: all walls of the scene");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup) | bit(Stage::post_force) | bit(Stage::finish); }
@@ -120,7 +125,8 @@ class WallContacts final : public Component {
       if (contact_time_.size() != m || clearance_min_.size() != m || peak_.size() != m || last_.size() != m)
         // (a refused restart: the checkpoint's values do not fit, named like its other errors)
         throw InputError(SourceLocation{checkpoint_, 0, 0},
-                         "component '" + instance_ + "' (wall_contacts): the checkpoint's totals per wall "
+                         "component '" + instance_ +
+                             "' (wall_contacts): the checkpoint's totals per wall "
                              "(contact_time, clearance_min, contacts_max, last_contacts: " +
                              std::to_string(contact_time_.size()) + ", " + std::to_string(clearance_min_.size()) +
                              ", " + std::to_string(peak_.size()) + ", " + std::to_string(last_.size()) +
@@ -178,9 +184,8 @@ class WallContacts final : public Component {
     std::string line = "wall_contacts (" + instance_ + "):";
     for (std::size_t k = 0; k < walls_.size(); ++k)
       line += std::string(k ? ";" : "") + " " + ctx.state.walls[walls_[k]].name + " contact time " +
-              number_text(contact_time_[k]) +
-              " particle-s, at most " + std::to_string(peak_[k]) + " touching, closest approach " +
-              number_text(clearance_min_[k]) + " m";
+              number_text(contact_time_[k]) + " particle-s, at most " + std::to_string(peak_[k]) +
+              " touching, closest approach " + number_text(clearance_min_[k]) + " m";
     std::cout << line << " (" << samples_ << " samples)\n";
   }
 

@@ -25,29 +25,39 @@ namespace {
 class Watchdog final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Stops the run on NaN, excessive overlap, or kinetic energy growing without a source. Publishes "
-                  "INSTANCE.kinetic_energy [J] and INSTANCE.max_overlap (over the smaller radius) as diagnostics.");
-    s.number("max_overlap_fraction").default_number(0.25).above(0).at_most(1).describe(
-        "largest overlap allowed, as a fraction of the smaller radius");
-    s.number("energy_growth").default_number(100).above(1).describe(
-        "largest growth factor of the kinetic energy between two checks");
-    s.number("velocity_scale", "m/s").default_number(1).above(0).describe(
-        "energy growth is ignored below (1/2) M v_scale^2");
+    ParamSchema s(
+        "Stops the run on NaN, excessive overlap, or kinetic energy growing without a source. Publishes "
+        "INSTANCE.kinetic_energy [J] and INSTANCE.max_overlap (over the smaller radius) as diagnostics.");
+    s.number("max_overlap_fraction")
+        .default_number(0.25)
+        .above(0)
+        .at_most(1)
+        .describe("largest overlap allowed, as a fraction of the smaller radius");
+    s.number("energy_growth")
+        .default_number(100)
+        .above(1)
+        .describe("largest growth factor of the kinetic energy between two checks");
+    s.number("velocity_scale", "m/s")
+        .default_number(1)
+        .above(0)
+        .describe("energy growth is ignored below (1/2) M v_scale^2");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup) | bit(Stage::post_step); }
   static long long default_every() { return 100; }
 
   Watchdog(const Parameters& p, const BuildContext& b)
-      : instance_(b.instance), overlap_(p.number("max_overlap_fraction")), growth_(p.number("energy_growth")),
+      : instance_(b.instance),
+        overlap_(p.number("max_overlap_fraction")),
+        growth_(p.number("energy_growth")),
         vscale_(p.number("velocity_scale")) {}
 
   void run(Stage stage, RunContext& ctx) override {
     if (stage == Stage::setup) {
       auto& d = ctx.state.diagnostics;
       ek_series_ = d.declare(instance_, "kinetic_energy", "J", "translational kinetic energy sum(1/2 m_c v^2)");
-      overlap_series_ = d.declare(instance_, "max_overlap", "",
-                                  "largest overlap over the smaller radius (particle pairs and walls)");
+      overlap_series_ =
+          d.declare(instance_, "max_overlap", "", "largest overlap over the smaller radius (particle pairs and walls)");
       return;
     }
     const State& st = ctx.state;
@@ -82,7 +92,8 @@ class Watchdog final : public Component {
       worst = std::max(worst, delta / std::min(r[i], r[j]));
       if (delta > overlap_ * std::min(r[i], r[j]))
         stop("particles " + std::to_string(id[i]) + " and " + std::to_string(id[j]) + " overlap by " +
-                 number_text(delta / std::min(r[i], r[j])) + " of the smaller radius (limit " + number_text(overlap_) + ")",
+                 number_text(delta / std::min(r[i], r[j])) + " of the smaller radius (limit " + number_text(overlap_) +
+                 ")",
              "the contact stiffness is too low for the impact speeds or loads, or the time step too large");
     }
     for (std::size_t i = 0; i < n; ++i)
@@ -96,7 +107,8 @@ class Watchdog final : public Component {
       }
     const double floor = 0.5 * mass * vscale_ * vscale_;
     if (last_ek_ > 0 && ek > growth_ * last_ek_ && ek > floor)
-      stop("the kinetic energy grew " + number_text(ek / last_ek_) + " times since the last check, to " + number_text(ek) + " J",
+      stop("the kinetic energy grew " + number_text(ek / last_ek_) + " times since the last check, to " +
+               number_text(ek) + " J",
            "energy appearing without a source: a time step too large for the contact stiffness");
     last_ek_ = ek;
     ctx.state.diagnostics.publish(ek_series_, ctx.time, ek);
@@ -115,7 +127,8 @@ class Watchdog final : public Component {
 };
 
 void register_components(Registrar& r) {
-  r.add<Watchdog>("watchdog", "analysis", "Stops the run on NaN, excessive overlap or energy growth, naming the step and particles");
+  r.add<Watchdog>("watchdog", "analysis",
+                  "Stops the run on NaN, excessive overlap or energy growth, naming the step and particles");
 }
 
 }  // namespace

@@ -16,10 +16,13 @@ namespace {
 class PrescribedInflow final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Gas inflow at a prescribed superficial velocity through a porous box plate (particles still see a wall).");
+    ParamSchema s(
+        "Gas inflow at a prescribed superficial velocity through a porous box plate (particles still see a wall).");
     s.enumeration("wall", {"z_lo", "z_hi"}).make_required().describe("the plate: z_lo (floor) or z_hi (lid)");
-    s.number("superficial_velocity", "m/s").make_required().at_least(0).describe(
-        "volume flow per plate area into the box, U");
+    s.number("superficial_velocity", "m/s")
+        .make_required()
+        .at_least(0)
+        .describe("volume flow per plate area into the box, U");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup); }
@@ -35,7 +38,8 @@ class PrescribedInflow final : public Component {
 };
 
 void register_components(Registrar& r) {
-  r.add<PrescribedInflow>("prescribed_inflow", "boundary", "Gas inflow at a superficial velocity through a porous plate");
+  r.add<PrescribedInflow>("prescribed_inflow", "boundary",
+                          "Gas inflow at a superficial velocity through a porous plate");
 }
 
 }  // namespace

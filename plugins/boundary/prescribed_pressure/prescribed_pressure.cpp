@@ -33,7 +33,8 @@ class PrescribedPressure final : public Component {
 };
 
 void register_components(Registrar& r) {
-  r.add<PrescribedPressure>("prescribed_pressure", "boundary", "Porous floor or lid: the gas sees a prescribed pressure");
+  r.add<PrescribedPressure>("prescribed_pressure", "boundary",
+                            "Porous floor or lid: the gas sees a prescribed pressure");
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ class VibratingBox final : public Component {
     s.vector3("hi", "m").make_required().describe("upper corner at rest");
     s.number("frequency", "Hz").make_required().above(0).describe("shaking frequency f");
     s.number("amplitude", "m").at_least(0).describe("amplitude A (give this or gamma)");
-    s.number("gamma").at_least(0).describe("peak acceleration over g, Gamma = A (2 pi f)^2 / g (give this or amplitude)");
+    s.number("gamma").at_least(0).describe(
+        "peak acceleration over g, Gamma = A (2 pi f)^2 / g (give this or amplitude)");
     s.number("g", "m/s^2").default_number(9.81).above(0).describe("g used to turn gamma into an amplitude");
     s.number("phase", "rad").default_number(0).describe("phase phi of the motion at t = 0");
     return s;
@@ -34,8 +35,7 @@ class VibratingBox final : public Component {
       : lo_(p.vec3("lo")), hi_(p.vec3("hi")), omega_(2 * M_PI * p.number("frequency")), phase_(p.number("phase")) {
     if ((hi_.array() <= lo_.array()).any()) throw p.error("hi", "must exceed lo in x, y and z");
     if (p.has("amplitude") == p.has("gamma"))
-      throw p.error(p.has("amplitude") ? "gamma" : "amplitude",
-                    "give exactly one of `amplitude` and `gamma`");
+      throw p.error(p.has("amplitude") ? "gamma" : "amplitude", "give exactly one of `amplitude` and `gamma`");
     amplitude_ = p.has("amplitude") ? p.number("amplitude") : p.number("gamma") * p.number("g") / (omega_ * omega_);
   }
 

@@ -36,8 +36,12 @@ struct Material {
 
 Material make_material(const MaterialInput& in) {
   const double le = std::log(in.e);
-  return {in.E / (2 * (1 - in.nu * in.nu)), in.E / (4 * (2 - in.nu) * (1 + in.nu)),
-          le / std::sqrt(le * le + M_PI * M_PI), in.mu, in.E, in.nu};
+  return {in.E / (2 * (1 - in.nu * in.nu)),
+          in.E / (4 * (2 - in.nu) * (1 + in.nu)),
+          le / std::sqrt(le * le + M_PI * M_PI),
+          in.mu,
+          in.E,
+          in.nu};
 }
 
 MaterialInput read(const Parameters& p, const MaterialInput& base) {
@@ -87,8 +91,9 @@ class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Materi
       const double rho = st.species[a].density_collision, G = m.E / (2 * (1 + m.nu));
       const double t = M_PI * r * std::sqrt(rho / G) / (0.1631 * m.nu + 0.8766);
       if (!best || t < best->contact_time)
-        best = StepLimit{t, "the Rayleigh time of the smallest " + st.species[a].name + " particle (r = " + number_text(r) +
-                                " m, E = " + number_text(m.E) + " Pa, nu = " + number_text(m.nu) + ")"};
+        best = StepLimit{t, "the Rayleigh time of the smallest " + st.species[a].name +
+                                " particle (r = " + number_text(r) + " m, E = " + number_text(m.E) +
+                                " Pa, nu = " + number_text(m.nu) + ")"};
     }
     return best;
   }
@@ -104,7 +109,8 @@ class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Materi
 };
 
 void register_components(Registrar& r) {
-  r.add<HertzMindlin>("hertz_mindlin", "contact", "Hertz-Mindlin with Tsuji damping, tangential history and Coulomb friction");
+  r.add<HertzMindlin>("hertz_mindlin", "contact",
+                      "Hertz-Mindlin with Tsuji damping, tangential history and Coulomb friction");
 }
 
 }  // namespace

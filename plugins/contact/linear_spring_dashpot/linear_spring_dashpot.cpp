@@ -78,7 +78,9 @@ LawInput read(const Parameters& p, const LawInput& base) {
 ParamSchema overrides() {
   ParamSchema s;
   s.number("stiffness", "N/m").above(0).describe("normal stiffness k_n");
-  s.number("tangential_stiffness", "N/m").above(0).describe("tangential stiffness k_t (default: derived from k_n, e, b0)");
+  s.number("tangential_stiffness", "N/m")
+      .above(0)
+      .describe("tangential stiffness k_t (default: derived from k_n, e, b0)");
   s.number("restitution").above(0).at_most(1).describe("normal restitution e");
   s.number("tangential_restitution").above(0).at_most(1).describe("tangential restitution b0");
   s.number("friction").at_least(0).describe("Coulomb friction coefficient mu (0: no tangential force)");
@@ -90,9 +92,15 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
   static ParamSchema schema() {
     ParamSchema s("Linear spring-dashpot contacts with tangential spring history and Coulomb sliding.");
     s.number("stiffness", "N/m").make_required().above(0).describe("normal stiffness k_n");
-    s.number("tangential_stiffness", "N/m").above(0).describe("tangential stiffness k_t (default: (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e))");
+    s.number("tangential_stiffness", "N/m")
+        .above(0)
+        .describe("tangential stiffness k_t (default: (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e))");
     s.number("restitution").make_required().above(0).at_most(1).describe("normal restitution e");
-    s.number("tangential_restitution").default_number(1).above(0).at_most(1).describe("tangential restitution b0 (1: no tangential damping)");
+    s.number("tangential_restitution")
+        .default_number(1)
+        .above(0)
+        .at_most(1)
+        .describe("tangential restitution b0 (1: no tangential damping)");
     s.number("friction").default_number(0).at_least(0).describe("Coulomb friction coefficient mu");
     s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
     add_pair_and_wall_lists(s, overrides());
@@ -115,8 +123,8 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
       const double tt = (l.mu > 0 && kt_eff > 0) ? M_PI * std::sqrt(mt / kt_eff) : INFINITY;
       const double t = std::min(tn, tt);
       if (!best || t < best->contact_time)
-        best = StepLimit{t, who + " (m_eff = " + number_text(m) + " kg, k_n = " + number_text(l.kn) + " N/m, k_t = " +
-                                number_text(l.kt) + " N/m)"};
+        best = StepLimit{t, who + " (m_eff = " + number_text(m) + " kg, k_n = " + number_text(l.kn) +
+                                " N/m, k_t = " + number_text(l.kt) + " N/m)"};
     };
     const auto ns = static_cast<int>(table_.species_count());
     for (int a = 0; a < ns; ++a)

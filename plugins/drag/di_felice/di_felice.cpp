@@ -18,7 +18,9 @@ using namespace granflow;
 namespace {
 
 struct DiFelice {
-  static ParamSchema schema() { return ParamSchema("Di Felice (1994) drag: Dallavalle's C_d and a Re-dependent voidage power."); }
+  static ParamSchema schema() {
+    return ParamSchema("Di Felice (1994) drag: Dallavalle's C_d and a Re-dependent voidage power.");
+  }
   explicit DiFelice(const Parameters&) {}
   double coefficient(const DragInput& in) const {
     const double eps = in.voidage, re = in.reynolds;

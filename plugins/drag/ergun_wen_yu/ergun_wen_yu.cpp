@@ -19,8 +19,11 @@ namespace {
 struct ErgunWenYu {
   static ParamSchema schema() {
     ParamSchema s("Ergun (dense) / Wen-Yu (dilute) drag, switched at a voidage, as in Zeilstra et al. 2008.");
-    s.number("switch_voidage").default_number(0.8).above(0).below(1).describe(
-        "voidage above which Wen-Yu applies (the paper: 0.8)");
+    s.number("switch_voidage")
+        .default_number(0.8)
+        .above(0)
+        .below(1)
+        .describe("voidage above which Wen-Yu applies (the paper: 0.8)");
     return s;
   }
   explicit ErgunWenYu(const Parameters& p) : eps_switch(p.number("switch_voidage")) {}

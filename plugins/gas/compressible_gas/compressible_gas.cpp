@@ -61,26 +61,36 @@ namespace {
 constexpr std::int32_t kNone = -1;
 
 struct Face {
-  std::int32_t L = kNone, R = kNone;  // cells below and above along the face's normal
+  std::int32_t L = kNone, R = kNone;                                // cells below and above along the face's normal
   std::int32_t nb[6] = {kNone, kNone, kNone, kNone, kNone, kNone};  // same-direction faces at -x, +x, -y, +y, -z, +z
-  std::uint8_t d = 0;                 // normal direction
+  std::uint8_t d = 0;                                               // normal direction
 };
 
 class CompressibleGas final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Compressible isothermal volume-averaged gas on a lab-fixed staggered grid, pressure and drag implicit.");
+    ParamSchema s(
+        "Compressible isothermal volume-averaged gas on a lab-fixed staggered grid, pressure and drag implicit.");
     s.vector3("lo", "m").make_required().describe("lower corner of the grid (x and y on the box's side walls)");
-    s.vector3("hi", "m").make_required().describe("upper corner of the grid (covering the box over its whole travel in z)");
+    s.vector3("hi", "m").make_required().describe(
+        "upper corner of the grid (covering the box over its whole travel in z)");
     s.list("cells", ParamType::Integer).make_required().items(3, 3).describe("cells in x, y, z (y: 1 for a 2D grid)");
-    s.integer("dimensions").default_integer(2).at_least(2).at_most(3).describe(
-        "2: an (x, z) grid, one cell across the box's depth (pseudo-2D box); 3: a 3D grid");
+    s.integer("dimensions")
+        .default_integer(2)
+        .at_least(2)
+        .at_most(3)
+        .describe("2: an (x, z) grid, one cell across the box's depth (pseudo-2D box); 3: a 3D grid");
     s.number("viscosity", "Pa s").default_number(1.8e-5).above(0).describe("gas dynamic viscosity mu_g");
     s.number("pressure", "Pa").default_number(1e5).above(0).describe("initial pressure p0 at the grid's bottom");
-    s.number("density", "kg/m^3").default_number(1.2).above(0).describe(
-        "gas density at p0 (isothermal: c^2 = p0 / rho0)");
-    s.number("tolerance").default_number(1e-10).above(0).below(1e-2).describe(
-        "Picard iterations stop when the largest pressure change is below tolerance x p0");
+    s.number("density", "kg/m^3")
+        .default_number(1.2)
+        .above(0)
+        .describe("gas density at p0 (isothermal: c^2 = p0 / rho0)");
+    s.number("tolerance")
+        .default_number(1e-10)
+        .above(0)
+        .below(1e-2)
+        .describe("Picard iterations stop when the largest pressure change is below tolerance x p0");
     s.integer("max_iterations").default_integer(50).at_least(1).describe("Picard iterations per gas step at most");
     s.boolean("convection").default_bool(true).describe("the u.grad u term (explicit, first-order upwind)");
     s.boolean("two_way").default_bool(true).describe(
@@ -92,9 +102,14 @@ class CompressibleGas final : public Component {
   static long long default_every() { return 12; }  // the reference: gas step 2.5e-5 s = 12 particle steps
 
   CompressibleGas(const Parameters& p, const BuildContext& b)
-      : instance_(b.instance), params_(p), mu_(p.number("viscosity")), p0_(p.number("pressure")),
-        c2_(p.number("pressure") / p.number("density")), tol_(p.number("tolerance")),
-        max_iter_(static_cast<int>(p.integer("max_iterations"))), convection_(p.flag("convection")),
+      : instance_(b.instance),
+        params_(p),
+        mu_(p.number("viscosity")),
+        p0_(p.number("pressure")),
+        c2_(p.number("pressure") / p.number("density")),
+        tol_(p.number("tolerance")),
+        max_iter_(static_cast<int>(p.integer("max_iterations"))),
+        convection_(p.flag("convection")),
         two_way_(p.flag("two_way")),
         dt_(static_cast<double>(b.every) * b.settings.time_step) {
     const Vec3 lo = p.vec3("lo"), hi = p.vec3("hi");
@@ -110,16 +125,20 @@ class CompressibleGas final : public Component {
     if (static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]) > 5e7)
       throw p.error("cells", "more than 5e7 cells");
     spec_.origin = lo;
-    for (int d = 0; d < 3; ++d) spec_.cells[static_cast<std::size_t>(d)] = static_cast<int>(n[static_cast<std::size_t>(d)]);
-    spec_.spacing = (hi - lo).cwiseQuotient(Vec3(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])));
+    for (int d = 0; d < 3; ++d)
+      spec_.cells[static_cast<std::size_t>(d)] = static_cast<int>(n[static_cast<std::size_t>(d)]);
+    spec_.spacing =
+        (hi - lo).cwiseQuotient(Vec3(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])));
     lo_ = lo;
     hi_ = hi;
     build_faces();
   }
 
   void run(Stage stage, RunContext& ctx) override {
-    if (stage == Stage::setup) setup(ctx);
-    else step(ctx);
+    if (stage == Stage::setup)
+      setup(ctx);
+    else
+      step(ctx);
   }
 
   void save(CheckpointWriter& w) override {
@@ -131,8 +150,7 @@ class CompressibleGas final : public Component {
   }
   void load(const CheckpointReader& r) override {
     u_ = r.numbers("face_velocity");
-    if (u_.size() != faces_.size())
-      throw r.error("the gas solver's arrays do not fit this grid");
+    if (u_.size() != faces_.size()) throw r.error("the gas solver's arrays do not fit this grid");
     mass_initialised_ = r.flag("mass_initialised");
     steps_ = r.integer("gas_steps");
     outward_ = r.numbers("plate_velocity");
@@ -148,9 +166,9 @@ class CompressibleGas final : public Component {
     const double n = static_cast<double>(cells());
     const double per_cell = spec_.cells[1] == 1 ? 2000.0 : 20000.0;
     plan.grid_cells += n;
-    plan.add_memory(n * per_cell + plan.particles * 250.0,
-                    "gas '" + instance_ + "': " + number_text(n) + " cells x " + number_text(per_cell) + " bytes + " +
-                        number_text(plan.particles) + " particles x 250 bytes");
+    plan.add_memory(n * per_cell + plan.particles * 250.0, "gas '" + instance_ + "': " + number_text(n) + " cells x " +
+                                                               number_text(per_cell) + " bytes + " +
+                                                               number_text(plan.particles) + " particles x 250 bytes");
   }
 
  private:
@@ -177,7 +195,8 @@ class CompressibleGas final : public Component {
             f.d = static_cast<std::uint8_t>(d);
             int c[3] = {i, j, k};
             const int hi = c[d];
-            if (hi < spec_.cells[static_cast<std::size_t>(d)]) f.R = static_cast<std::int32_t>(spec_.index(c[0], c[1], c[2]));
+            if (hi < spec_.cells[static_cast<std::size_t>(d)])
+              f.R = static_cast<std::int32_t>(spec_.index(c[0], c[1], c[2]));
             c[d] = hi - 1;
             if (hi - 1 >= 0) f.L = static_cast<std::int32_t>(spec_.index(c[0], c[1], c[2]));
             faces_.push_back(f);
@@ -227,10 +246,12 @@ class CompressibleGas final : public Component {
     for (int k = 0; k < 6; ++k) {
       w[k] = wall(st, names[k]);
       if (!w[k])
-        throw InputError(params_.block_location(),
-                         "component '" + instance_ + "' (compressible_gas): the gas solver needs a box (walls x_lo ... z_hi) set up before it: list a " +
-                             "box or vibrating_box component before it in `components:`",
-                         instance_);
+        throw InputError(
+            params_.block_location(),
+            "component '" + instance_ +
+                "' (compressible_gas): the gas solver needs a box (walls x_lo ... z_hi) set up before it: list a " +
+                "box or vibrating_box component before it in `components:`",
+            instance_);
     }
     // The grid must cover the box: side walls on the grid's sides, the
     // plates inside it over their whole travel.
@@ -261,12 +282,15 @@ class CompressibleGas final : public Component {
     auto& dg = st.diagnostics;
     d_mass_ = dg.declare(instance_, "gas_mass", "kg", "gas mass in the box, sum of alpha V eps rho");
     d_iter_ = dg.declare(instance_, "iterations", "", "Picard iterations of the last gas step");
-    d_floor_p_ = dg.declare(instance_, "floor_pressure", "Pa", "mean pressure of the open cells the floor cuts or touches");
+    d_floor_p_ =
+        dg.declare(instance_, "floor_pressure", "Pa", "mean pressure of the open cells the floor cuts or touches");
     d_lid_p_ = dg.declare(instance_, "lid_pressure", "Pa", "mean pressure of the open cells under the lid");
     for (int d = 0; d < 3; ++d)
-      d_mom_[d] = dg.declare(instance_, std::string("momentum_") + "xyz"[d], "kg m/s", "gas momentum, sum of alpha V eps rho u_c");
+      d_mom_[d] = dg.declare(instance_, std::string("momentum_") + "xyz"[d], "kg m/s",
+                             "gas momentum, sum of alpha V eps rho u_c");
     d_speed_ = dg.declare(instance_, "max_speed", "m/s", "largest gas speed on a face");
-    d_through_ = dg.declare(instance_, "mass_through_plates", "kg", "gas mass that entered through porous plates since the start (out: negative)");
+    d_through_ = dg.declare(instance_, "mass_through_plates", "kg",
+                            "gas mass that entered through porous plates since the start (out: negative)");
   }
 
   // A cell smaller than a particle: the averaging is then wrong (SPEC §8: a few diameters).
@@ -274,7 +298,8 @@ class CompressibleGas final : public Component {
     const auto& P = st.particles;
     double dmax = 0;
     for (std::size_t i = 0; i < P.size(); ++i) dmax = std::max(dmax, 2 * P.radius()[i]);
-    const double hmin = spec_.dimensions == 3 ? spec_.spacing.minCoeff() : std::min(spec_.spacing.x(), spec_.spacing.z());
+    const double hmin =
+        spec_.dimensions == 3 ? spec_.spacing.minCoeff() : std::min(spec_.spacing.x(), spec_.spacing.z());
     if (dmax > hmin && !quiet)
       std::cerr << "granflow: warning: gas solver '" << instance_ << "': the cell size " << number_text(hmin)
                 << " m is smaller than the largest particle diameter " << number_text(dmax)
@@ -343,7 +368,8 @@ class CompressibleGas final : public Component {
             uc[3 * c + static_cast<std::size_t>(d)] = 0;
             gp[3 * c + static_cast<std::size_t>(d)] = 0;
             if (d == 1 && spec_.dimensions == 2) continue;
-            const auto f0 = static_cast<std::size_t>(cell_face(d, 0, i, j, k)), f1 = static_cast<std::size_t>(cell_face(d, 1, i, j, k));
+            const auto f0 = static_cast<std::size_t>(cell_face(d, 0, i, j, k)),
+                       f1 = static_cast<std::size_t>(cell_face(d, 1, i, j, k));
             uc[3 * c + static_cast<std::size_t>(d)] = 0.5 * (u_[f0] + u_[f1]);
             if (alpha[c] <= 0) continue;
             // Central difference over the open neighbours; one-sided at a wall.
@@ -352,9 +378,12 @@ class CompressibleGas final : public Component {
             const bool has_hi = hi != kNone && alpha[static_cast<std::size_t>(hi)] > 0 && face_open_[f1] > 0;
             const double h = spec_.spacing[d];
             double grad = 0;
-            if (has_lo && has_hi) grad = (p[static_cast<std::size_t>(hi)] - p[static_cast<std::size_t>(lo)]) / (2 * h);
-            else if (has_hi) grad = (p[static_cast<std::size_t>(hi)] - p[c]) / h;
-            else if (has_lo) grad = (p[c] - p[static_cast<std::size_t>(lo)]) / h;
+            if (has_lo && has_hi)
+              grad = (p[static_cast<std::size_t>(hi)] - p[static_cast<std::size_t>(lo)]) / (2 * h);
+            else if (has_hi)
+              grad = (p[static_cast<std::size_t>(hi)] - p[c]) / h;
+            else if (has_lo)
+              grad = (p[c] - p[static_cast<std::size_t>(lo)]) / h;
             gp[3 * c + static_cast<std::size_t>(d)] = grad;
           }
         }
@@ -374,10 +403,13 @@ class CompressibleGas final : public Component {
         face_open_[f] = std::min(aL, aR);  // the same z range on both sides
       } else {
         // (the layer of the cell above the face: a whole-number division of its index)
-        const std::size_t layer = static_cast<std::size_t>(F.R) / (static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]));
+        const std::size_t layer = static_cast<std::size_t>(F.R) /
+                                  (static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]));
         const double z = spec_.origin.z() + spec_.spacing.z() * static_cast<double>(layer);
-        if (z > floor->point.z() && z < lid->point.z()) face_open_[f] = 1;
-        else wall_u_[f] = z <= floor->point.z() ? floor->velocity.z() : lid->velocity.z();
+        if (z > floor->point.z() && z < lid->point.z())
+          face_open_[f] = 1;
+        else
+          wall_u_[f] = z <= floor->point.z() ? floor->velocity.z() : lid->velocity.z();
       }
     }
   }
@@ -455,7 +487,7 @@ class CompressibleGas final : public Component {
       mass[unknown_[c]] += m[c];
     }
     Eigen::VectorXd rhs(static_cast<Eigen::Index>(nc)), x(static_cast<Eigen::Index>(nc));
-    const double scale = c2_ / V;  // rows in pressure units
+    const double scale = c2_ / V;                              // rows in pressure units
     if (unknown_ != last_unknown_ || !analysed_) pattern(nc);  // another sparsity pattern: slots and ordering anew
     double* val = matrix_.valuePtr();
     int iter = 0;
@@ -530,7 +562,8 @@ class CompressibleGas final : public Component {
                      std::to_string(steps_ + 1) + " (t = " + number_text(ctx.time) + " s) after " +
                      std::to_string(iter + 1) + " iterations: the largest change " + number_text(change) +
                      " Pa is in cell (" + std::to_string(worst % static_cast<std::size_t>(spec_.cells[0])) + ", " +
-                     std::to_string((worst / static_cast<std::size_t>(spec_.cells[0])) % static_cast<std::size_t>(spec_.cells[1])) +
+                     std::to_string((worst / static_cast<std::size_t>(spec_.cells[0])) %
+                                    static_cast<std::size_t>(spec_.cells[1])) +
                      ", " + std::to_string(worst / layer) + "), above tolerance x p0 = " + number_text(tol_ * p0_) +
                      " Pa; raise max_iterations or the tolerance, or lower the gas step");
     }
@@ -658,7 +691,8 @@ class CompressibleGas final : public Component {
     for (std::size_t c = 0; c < nc; ++c) triplets_.emplace_back(static_cast<int>(c), static_cast<int>(c), 1.0);
     for (const Face& F : faces_) {
       if (F.L == kNone || F.R == kNone) continue;
-      const auto uL = static_cast<int>(unknown_[static_cast<std::size_t>(F.L)]), uR = static_cast<int>(unknown_[static_cast<std::size_t>(F.R)]);
+      const auto uL = static_cast<int>(unknown_[static_cast<std::size_t>(F.L)]),
+                 uR = static_cast<int>(unknown_[static_cast<std::size_t>(F.R)]);
       if (uL == uR) continue;
       triplets_.emplace_back(uL, uR, 1.0);
       triplets_.emplace_back(uR, uL, 1.0);
@@ -668,10 +702,12 @@ class CompressibleGas final : public Component {
     matrix_.makeCompressed();
     const double* base = matrix_.valuePtr();
     auto slot = [&](std::uint32_t r, std::uint32_t c) {
-      return static_cast<std::size_t>(&matrix_.coeffRef(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) - base);
+      return static_cast<std::size_t>(&matrix_.coeffRef(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) -
+                                      base);
     };
     diag_slot_.resize(nc);
-    for (std::size_t c = 0; c < nc; ++c) diag_slot_[c] = slot(static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(c));
+    for (std::size_t c = 0; c < nc; ++c)
+      diag_slot_[c] = slot(static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(c));
     face_slot_.assign(faces_.size(), {0, 0, 0, 0});
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       const Face& F = faces_[f];
@@ -709,13 +745,15 @@ class CompressibleGas final : public Component {
           const int kf = above_floor ? std::min(k + 1, nz) : std::max(k - 1, 0);
           const auto far = static_cast<std::size_t>(face_index(2, i, j, kf));
           const double zf = spec_.origin.z() + kf * spec_.spacing.z(), zp = plate->point.z();
-          // The gas velocity at the plate: the closed face beyond the small cell (the plate's, or a porous plate's flow).
+          // The gas velocity at the plate: the closed face beyond the small cell (the plate's, or a porous plate's
+          // flow).
           const int kb = above_floor ? k - 1 : k + 1;
           const auto beyond = static_cast<std::size_t>(face_index(2, i, j, std::clamp(kb, 0, nz)));
           const double w = face_open_[beyond] <= 0 ? wall_u_[beyond] : plate->velocity.z();
           u_[f] = std::fabs(zf - zp) > 0 ? w + (u_[far] - w) * (z - zp) / (zf - zp) : w;
         }
-    for (std::size_t f = 0; f < faces_.size(); ++f)  // side faces inside a pair (none with z-only cuts) and closed faces
+    for (std::size_t f = 0; f < faces_.size();
+         ++f)  // side faces inside a pair (none with z-only cuts) and closed faces
       if (face_open_[f] <= 0) u_[f] = wall_u_[f];
   }
 
@@ -744,7 +782,9 @@ class CompressibleGas final : public Component {
     double dv = 0;
     for (int d = 0; d < 3; ++d) {
       if (d == 1 && spec_.dimensions == 2) continue;
-      dv += (u_[static_cast<std::size_t>(cell_face(d, 1, i, j, k))] - u_[static_cast<std::size_t>(cell_face(d, 0, i, j, k))]) / spec_.spacing[d];
+      dv += (u_[static_cast<std::size_t>(cell_face(d, 1, i, j, k))] -
+             u_[static_cast<std::size_t>(cell_face(d, 0, i, j, k))]) /
+            spec_.spacing[d];
     }
     return dv;
   }
@@ -766,8 +806,10 @@ class CompressibleGas final : public Component {
         ue = 0;
         for (const std::int32_t cell : {F.L, F.R}) {
           const auto c = static_cast<std::size_t>(cell);
-          const int i = static_cast<int>(c % nx), j = static_cast<int>((c / nx) % ny), k = static_cast<int>(c / (nx * ny));
-          ue += 0.25 * (u_[static_cast<std::size_t>(cell_face(e, 0, i, j, k))] + u_[static_cast<std::size_t>(cell_face(e, 1, i, j, k))]);
+          const int i = static_cast<int>(c % nx), j = static_cast<int>((c / nx) % ny),
+                    k = static_cast<int>(c / (nx * ny));
+          ue += 0.25 * (u_[static_cast<std::size_t>(cell_face(e, 0, i, j, k))] +
+                        u_[static_cast<std::size_t>(cell_face(e, 1, i, j, k))]);
         }
       }
       const double h = spec_.spacing[e];
@@ -796,14 +838,15 @@ class CompressibleGas final : public Component {
   std::vector<std::array<std::size_t, 4>> face_slot_;
   std::vector<std::uint32_t> unknown_, last_unknown_;
   std::vector<Plate> plates_;
-  std::vector<double> outward_;  // per column and plate: the gas velocity through it, outward
+  std::vector<double> outward_;     // per column and plate: the gas velocity through it, outward
   double mass_through_plates_ = 0;  // per cell, the pressure unknown it belongs to
   Eigen::SparseMatrix<double> matrix_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
   bool analysed_ = false, mass_initialised_ = false;
   std::int64_t steps_ = 0;
   int last_iterations_ = 0;
-  Diagnostics::Handle d_mass_ = 0, d_iter_ = 0, d_floor_p_ = 0, d_lid_p_ = 0, d_mom_[3] = {0, 0, 0}, d_speed_ = 0, d_through_ = 0;
+  Diagnostics::Handle d_mass_ = 0, d_iter_ = 0, d_floor_p_ = 0, d_lid_p_ = 0, d_mom_[3] = {0, 0, 0}, d_speed_ = 0,
+                      d_through_ = 0;
 };
 
 void register_components(Registrar& r) {

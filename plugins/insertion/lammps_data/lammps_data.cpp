@@ -26,7 +26,9 @@ class LammpsData final : public Component {
     ParamSchema s("Particles read from a LAMMPS data file (atom_style sphere).");
     s.string("file").make_required().describe("data file, relative to the scenario file that names it");
     s.list("species", ParamType::String).make_required().items(1).describe("species of atom type 1, 2, ...");
-    s.vector3("velocity", "m/s").default_vec3(Vec3::Zero()).describe("added to every particle's velocity (e.g. to start a bed at rest relative to a moving box)");
+    s.vector3("velocity", "m/s")
+        .default_vec3(Vec3::Zero())
+        .describe("added to every particle's velocity (e.g. to start a bed at rest relative to a moving box)");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup); }
@@ -51,7 +53,9 @@ class LammpsData final : public Component {
   }
 
   // (the file is read when the component is built, its size bounded by the file's)
-  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(atoms_.size()); }
+  void plan(ResourcePlan& plan, const RunSettings&) const override {
+    plan.particles += static_cast<double>(atoms_.size());
+  }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;

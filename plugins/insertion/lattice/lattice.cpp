@@ -21,14 +21,22 @@ class Lattice final : public Component {
     s.vector3("region_min", "m").make_required().describe("lower corner of the region (particle centres stay inside)");
     s.vector3("region_max", "m").make_required().describe("upper corner of the region");
     s.vector3("velocity", "m/s").default_vec3(Vec3::Zero()).describe("mean initial velocity");
-    s.number("velocity_spread", "m/s").default_number(0).at_least(0).describe("half-width of the uniform random velocity added to each component");
+    s.number("velocity_spread", "m/s")
+        .default_number(0)
+        .at_least(0)
+        .describe("half-width of the uniform random velocity added to each component");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup); }
 
   Lattice(const Parameters& p, const BuildContext& b)
-      : species_(b.species.require(p, "species")), count_(p.integer("count")), radius_(p.number("radius")),
-        lo_(p.vec3("region_min")), hi_(p.vec3("region_max")), v_(p.vec3("velocity")), spread_(p.number("velocity_spread")) {
+      : species_(b.species.require(p, "species")),
+        count_(p.integer("count")),
+        radius_(p.number("radius")),
+        lo_(p.vec3("region_min")),
+        hi_(p.vec3("region_max")),
+        v_(p.vec3("velocity")),
+        spread_(p.number("velocity_spread")) {
     const Vec3 size = hi_ - lo_;
     if ((size.array() <= 0).any()) throw p.error("region_max", "must exceed region_min in x, y and z");
     // Largest spacing a such that floor(Lx/a+1) floor(Ly/a+1) floor(Lz/a+1) >= count.

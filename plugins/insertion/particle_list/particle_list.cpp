@@ -36,7 +36,9 @@ class ParticleList final : public Component {
     r.require_set("inserted", "every checkpoint is taken after setup inserted the particles");
     inserted_ = true;
   }
-  void plan(ResourcePlan& plan, const RunSettings&) const override { plan.particles += static_cast<double>(items_.size()); }
+  void plan(ResourcePlan& plan, const RunSettings&) const override {
+    plan.particles += static_cast<double>(items_.size());
+  }
 
   void run(Stage, RunContext& ctx) override {
     if (inserted_) return;

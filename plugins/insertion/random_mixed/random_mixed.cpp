@@ -30,23 +30,35 @@ class RandomMixed final : public Component {
     g.integer("count").make_required().at_least(1).at_most(1e8).describe("number of particles");
     g.number("radius", "m").make_required().above(0).describe("mean radius");
     g.number("sigma", "m").default_number(0).at_least(0).describe("standard deviation of the radius");
-    g.number("clip", "").default_number(3).above(0).describe("radii are kept within clip sigmas of the mean (redrawn otherwise)");
+    g.number("clip", "")
+        .default_number(3)
+        .above(0)
+        .describe("radii are kept within clip sigmas of the mean (redrawn otherwise)");
     ParamSchema s("Random, non-overlapping insertion of Gaussian-radius particles, mixed or layered.");
     s.list_of_blocks("groups", g).make_required().items(1).describe("the particle groups");
     s.vector3("region_min", "m").make_required().describe("lower corner of the insertion region");
     s.vector3("region_max", "m").make_required().describe("upper corner of the insertion region");
-    s.enumeration("arrangement", {"mixed", "layered"}).default_string("mixed").describe("mixed, or groups stacked bottom to top in list order");
-    s.integer("attempts").default_integer(1000).at_least(1).describe("placement attempts per particle before giving up");
+    s.enumeration("arrangement", {"mixed", "layered"})
+        .default_string("mixed")
+        .describe("mixed, or groups stacked bottom to top in list order");
+    s.integer("attempts")
+        .default_integer(1000)
+        .at_least(1)
+        .describe("placement attempts per particle before giving up");
     return s;
   }
   static StageMask stages() { return bit(Stage::setup); }
 
   RandomMixed(const Parameters& p, const BuildContext& b)
-      : lo_(p.vec3("region_min")), hi_(p.vec3("region_max")), layered_(p.string("arrangement") == "layered"),
-        attempts_(p.integer("attempts")), params_(p) {
+      : lo_(p.vec3("region_min")),
+        hi_(p.vec3("region_max")),
+        layered_(p.string("arrangement") == "layered"),
+        attempts_(p.integer("attempts")),
+        params_(p) {
     if ((hi_.array() <= lo_.array()).any()) throw p.error("region_max", "must exceed region_min in x, y and z");
     for (const auto& g : p.blocks("groups")) {
-      Group grp{b.species.require(g, "species"), g.integer("count"), g.number("radius"), g.number("sigma"), g.number("clip")};
+      Group grp{b.species.require(g, "species"), g.integer("count"), g.number("radius"), g.number("sigma"),
+                g.number("clip")};
       if (grp.mean - grp.clip * grp.sigma <= 0)
         throw g.error("sigma", "radius - clip * sigma must stay > 0 (radii would be zero or negative)");
       groups_.push_back(grp);
@@ -79,8 +91,8 @@ class RandomMixed final : public Component {
       std::normal_distribution<double> radius(g.mean, g.sigma);
       for (long long k = 0; k < g.count; ++k) {
         double r = g.mean;
-        if (g.sigma > 0)
-          do r = radius(rng);
+        if (g.sigma > 0) do
+            r = radius(rng);
           while (std::fabs(r - g.mean) > g.clip * g.sigma);
         items.push_back({g.species, static_cast<int>(gi), r});
         rmax = std::max(rmax, r);
@@ -113,12 +125,14 @@ class RandomMixed final : public Component {
       const Vec3 lo(lo_.x() + it.r, lo_.y() + it.r, z0[static_cast<std::size_t>(it.group)] + it.r);
       const Vec3 hi(hi_.x() - it.r, hi_.y() - it.r, z1[static_cast<std::size_t>(it.group)] - it.r);
       if ((hi.array() < lo.array()).any())
-        throw params_.error("region_max", "the region (or a layer of it) is thinner than a particle of radius " + number_text(it.r) + " m");
+        throw params_.error("region_max", "the region (or a layer of it) is thinner than a particle of radius " +
+                                              number_text(it.r) + " m");
       bool ok = false;
       Vec3 x;
       for (long long attempt = 0; attempt < attempts_ && !ok; ++attempt) {
         x = lo + (hi - lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-        const long long cx = static_cast<long long>(std::floor(x.x() / cell)), cy = static_cast<long long>(std::floor(x.y() / cell)),
+        const long long cx = static_cast<long long>(std::floor(x.x() / cell)),
+                        cy = static_cast<long long>(std::floor(x.y() / cell)),
                         cz = static_cast<long long>(std::floor(x.z() / cell));
         ok = true;
         for (long long dz = -1; dz <= 1 && ok; ++dz)
@@ -138,10 +152,10 @@ class RandomMixed final : public Component {
       if (!ok) {
         double vol = 0;
         for (double r : placed_r) vol += 4.0 / 3.0 * M_PI * r * r * r;
-        throw params_.error("groups", "could place only " + std::to_string(placed_x.size()) + " of " +
-                                          std::to_string(items.size()) + " particles without overlap (packing fraction " +
-                                          number_text(vol / (hi_ - lo_).prod()) +
-                                          " of the region; random insertion jams near 0.38): enlarge the region");
+        throw params_.error(
+            "groups", "could place only " + std::to_string(placed_x.size()) + " of " + std::to_string(items.size()) +
+                          " particles without overlap (packing fraction " + number_text(vol / (hi_ - lo_).prod()) +
+                          " of the region; random insertion jams near 0.38): enlarge the region");
       }
       const auto idx = static_cast<std::uint32_t>(placed_x.size());
       placed_x.push_back(x);

@@ -35,8 +35,10 @@ class SymplecticEuler final : public Component {
         }
       });
     };
-    if (p.fg) pass(std::true_type{});
-    else pass(std::false_type{});
+    if (p.fg)
+      pass(std::true_type{});
+    else
+      pass(std::false_type{});
   }
 };
 

@@ -57,11 +57,15 @@ class VelocityVerlet final : public Component {
     };
     // A scene without gas reads no gas force at all.
     if (stage == Stage::initial_integrate) {
-      if (fg) pass(std::true_type{}, std::true_type{});
-      else pass(std::true_type{}, std::false_type{});
+      if (fg)
+        pass(std::true_type{}, std::true_type{});
+      else
+        pass(std::true_type{}, std::false_type{});
     } else {
-      if (fg) pass(std::false_type{}, std::true_type{});
-      else pass(std::false_type{}, std::false_type{});
+      if (fg)
+        pass(std::false_type{}, std::true_type{});
+      else
+        pass(std::false_type{}, std::false_type{});
     }
   }
 };

@@ -129,11 +129,20 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -172,18 +181,26 @@ void hold_hdf5() {
 class Hdf5Writer final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Particle snapshots, gas fields and the published diagnostics in one HDF5 file, with an XDMF "
-                  "sidecar for ParaView and the run's provenance as attributes. The writer runs at its `every` / "
-                  "`interval` (default: every 1000 steps) and at t0: each call appends a series row (time, step, each "
-                  "published diagnostic), every snapshot_every-th call writes a snapshot.");
-    s.string("file").default_string("particles.h5").describe(
-        "HDF5 file name inside the output folder; the XDMF sidecar is the same name with .xmf");
-    s.list("fields", ParamType::String).items(1).describe(
-        "particle fields in each snapshot, any of: " + join(kFields) + " (default: all)");
-    s.integer("snapshot_every").default_integer(1).at_least(1).describe(
-        "a snapshot at every this many calls (the first call, at t0, included); the series gets a row at every call");
-    s.boolean("final_snapshot").default_bool(true).describe(
-        "also write a snapshot (and series row) at the end of the run when the last call was earlier");
+    ParamSchema s(
+        "Particle snapshots, gas fields and the published diagnostics in one HDF5 file, with an XDMF "
+        "sidecar for ParaView and the run's provenance as attributes. The writer runs at its `every` / "
+        "`interval` (default: every 1000 steps) and at t0: each call appends a series row (time, step, each "
+        "published diagnostic), every snapshot_every-th call writes a snapshot.");
+    s.string("file")
+        .default_string("particles.h5")
+        .describe("HDF5 file name inside the output folder; the XDMF sidecar is the same name with .xmf");
+    s.list("fields", ParamType::String)
+        .items(1)
+        .describe("particle fields in each snapshot, any of: " + join(kFields) + " (default: all)");
+    s.integer("snapshot_every")
+        .default_integer(1)
+        .at_least(1)
+        .describe(
+            "a snapshot at every this many calls (the first call, at t0, included); the series gets a row at every "
+            "call");
+    s.boolean("final_snapshot")
+        .default_bool(true)
+        .describe("also write a snapshot (and series row) at the end of the run when the last call was earlier");
     s.boolean("xdmf").default_bool(true).describe("write the XDMF sidecar (needs `position` in fields)");
     s.boolean("grid").default_bool(true).describe("write the gas fields with each snapshot when the scene has them");
     return s;
@@ -192,9 +209,13 @@ class Hdf5Writer final : public Component {
   static long long default_every() { return 1000; }
 
   Hdf5Writer(const Parameters& p, const BuildContext& b)
-      : instance_(b.instance), type_(b.type), file_(p.string("file")),
-        snapshot_every_(p.integer("snapshot_every")), final_snapshot_(p.flag("final_snapshot")),
-        xdmf_(p.flag("xdmf")), grid_(p.flag("grid")) {
+      : instance_(b.instance),
+        type_(b.type),
+        file_(p.string("file")),
+        snapshot_every_(p.integer("snapshot_every")),
+        final_snapshot_(p.flag("final_snapshot")),
+        xdmf_(p.flag("xdmf")),
+        grid_(p.flag("grid")) {
     if (std::string why = output_name_problem(file_); !why.empty()) throw p.error("file", why);
     xmf_ = fs::path(file_).stem().string() + ".xmf";
     if (xmf_ == file_ || fs::path(file_).stem().empty())
@@ -214,8 +235,9 @@ class Hdf5Writer final : public Component {
       fields_ = kFields;
     }
     if (xdmf_ && !want("position"))
-      throw p.error("fields", "the XDMF sidecar places particles by their position: add `position` to fields, or "
-                              "set `xdmf: false`");
+      throw p.error("fields",
+                    "the XDMF sidecar places particles by their position: add `position` to fields, or "
+                    "set `xdmf: false`");
     hold_hdf5();
     // This writer reports HDF5 errors itself, as one message naming the file.
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -283,7 +305,8 @@ class Hdf5Writer final : public Component {
     w.put("last_row_step", last_row_step_);
     std::vector<double> t;
     std::vector<std::int64_t> n, g;
-    for (const auto& r : snapshots_written_) t.push_back(r.time), n.push_back(static_cast<std::int64_t>(r.n)), g.push_back(r.grid);
+    for (const auto& r : snapshots_written_)
+      t.push_back(r.time), n.push_back(static_cast<std::int64_t>(r.n)), g.push_back(r.grid);
     w.put("snapshot_time", t);
     w.put("snapshot_particles", n);
     w.put("snapshot_grid", g);
@@ -293,7 +316,7 @@ class Hdf5Writer final : public Component {
     rows_ = static_cast<hsize_t>(r.integer("rows"));
     last_snapshot_step_ = r.integer("last_snapshot_step");
     last_row_step_ = r.integer("last_row_step");
-    const auto &t = r.numbers("snapshot_time");
+    const auto& t = r.numbers("snapshot_time");
     const auto &n = r.integers("snapshot_particles"), &g = r.integers("snapshot_grid");
     if (n.size() != t.size() || g.size() != t.size()) throw r.error("the snapshot records have different lengths");
     snapshots_written_.clear();
@@ -308,8 +331,9 @@ class Hdf5Writer final : public Component {
     hold_hdf5();
     if (H5Fis_hdf5(p.c_str()) <= 0) {
       H5Eclear2(H5E_DEFAULT);
-      throw r.error(p.string() + " is missing or not an HDF5 file: a restart continues the run's own files; give "
-                                 "its folder with --output DIR");
+      throw r.error(p.string() +
+                    " is missing or not an HDF5 file: a restart continues the run's own files; give "
+                    "its folder with --output DIR");
     }
   }
 
@@ -341,7 +365,8 @@ class Hdf5Writer final : public Component {
     series_vectors_.clear();
     for (const auto& d : ctx.state.diagnostics.vectors())
       series_vectors_.push_back(open_dataset(series_, link_name(d.source) + "/" + d.quantity));
-    if (grid_ && ctx.state.grid && H5Lexists(file_id_, "grid", H5P_DEFAULT) > 0) grid_group_ = open_group(file_id_, "grid");
+    if (grid_ && ctx.state.grid && H5Lexists(file_id_, "grid", H5P_DEFAULT) > 0)
+      grid_group_ = open_group(file_id_, "grid");
     // Drop what a killed run wrote after the checkpoint.
     const hsize_t rows = rows_;
     check(H5Dset_extent(series_time_, &rows), "a series row", 0);
@@ -373,11 +398,10 @@ class Hdf5Writer final : public Component {
 
   [[noreturn]] void fail(const fs::path& file, const std::string& what, const std::string& reason) const {
     throw RunError("component '" + instance_ + "' (" + type_ + "): " + what + " " + file.string() + ": " + reason +
-                   (snapshots_written_.empty() ? std::string()
-                    : snapshots_written_.size() == 1
-                        ? std::string(" (the snapshot written before stays readable)")
-                        : " (the " + std::to_string(snapshots_written_.size()) +
-                              " snapshots written before stay readable)"));
+                   (snapshots_written_.empty()       ? std::string()
+                    : snapshots_written_.size() == 1 ? std::string(" (the snapshot written before stays readable)")
+                                                     : " (the " + std::to_string(snapshots_written_.size()) +
+                                                           " snapshots written before stay readable)"));
   }
   // Throws a RunError naming the file when an HDF5 call failed.
   hid_t check(hid_t id, const char* what) const {
@@ -708,10 +732,10 @@ class Hdf5Writer final : public Component {
     if (ctx.state.grid && grid_group_.valid()) {
       const GridFields& gf = *ctx.state.grid;
       const GridSpec& g = gf.spec();
-      const std::string cells = std::to_string(g.cells[2]) + " " + std::to_string(g.cells[1]) + " " +
-                                std::to_string(g.cells[0]);
-      const std::string nodes = std::to_string(g.cells[2] + 1) + " " + std::to_string(g.cells[1] + 1) + " " +
-                                std::to_string(g.cells[0] + 1);
+      const std::string cells =
+          std::to_string(g.cells[2]) + " " + std::to_string(g.cells[1]) + " " + std::to_string(g.cells[0]);
+      const std::string nodes =
+          std::to_string(g.cells[2] + 1) + " " + std::to_string(g.cells[1] + 1) + " " + std::to_string(g.cells[0] + 1);
       // XDMF lists CoRectMesh origin and spacing slowest axis first: z, y, x.
       const std::string origin = num(g.origin.z()) + " " + num(g.origin.y()) + " " + num(g.origin.x());
       const std::string spacing = num(g.spacing.z()) + " " + num(g.spacing.y()) + " " + num(g.spacing.x());
@@ -854,7 +878,8 @@ class Hdf5Writer final : public Component {
 };
 
 void register_components(Registrar& r) {
-  r.add<Hdf5Writer>("hdf5", "output", "HDF5 snapshots, gas fields and diagnostics series with an XDMF sidecar and provenance");
+  r.add<Hdf5Writer>("hdf5", "output",
+                    "HDF5 snapshots, gas fields and diagnostics series with an XDMF sidecar and provenance");
 }
 
 }  // namespace

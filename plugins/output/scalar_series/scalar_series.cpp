@@ -29,7 +29,9 @@ std::string csv_name(std::string n);
 class ScalarSeries final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s("CSV time series of kinetic energy, momentum and mean height per species, then one column per published diagnostic, named INSTANCE.QUANTITY (its latest value; nan before the first).");
+    ParamSchema s(
+        "CSV time series of kinetic energy, momentum and mean height per species, then one column per published "
+        "diagnostic, named INSTANCE.QUANTITY (its latest value; nan before the first).");
     s.string("file").default_string("series.csv").describe("file name inside the output folder");
     return s;
   }
@@ -118,8 +120,10 @@ class ScalarSeries final : public Component {
     std::error_code ec;
     const auto size = fs::file_size(p, ec);
     if (ec || size < static_cast<std::uintmax_t>(bytes))
-      throw r.error(p.string() + (ec ? " is missing" : " is shorter than at the checkpoint (" + std::to_string(size) +
-                                                           " < " + std::to_string(bytes) + " bytes)") +
+      throw r.error(p.string() +
+                    (ec ? " is missing"
+                        : " is shorter than at the checkpoint (" + std::to_string(size) + " < " +
+                              std::to_string(bytes) + " bytes)") +
                     ": a restart continues the run's own files; give its folder with --output DIR");
     resume_bytes_ = bytes;
   }
