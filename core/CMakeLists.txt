@@ -3,7 +3,7 @@ add_library(granflow_core SHARED
   src/registry.cpp src/plugin_loader.cpp src/scenario.cpp src/scheduler.cpp src/simulation.cpp
   src/version.cpp src/neighbors.cpp src/parallel.cpp src/diagnostics.cpp src/provenance.cpp
   src/progress.cpp src/checkpoint.cpp src/simulation_checkpoint.cpp src/gas_coupling.cpp
-  src/user_config.cpp src/output_folder.cpp
+  src/user_config.cpp src/output_folder.cpp src/durable_file.cpp src/hdf5_support.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
 # The build id, regenerated at every build (only rewritten when it changed).
 add_custom_target(granflow_build_id

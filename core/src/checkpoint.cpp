@@ -1,5 +1,8 @@
 #include "granflow/checkpoint.hpp"
 
+#include "granflow/durable_file.hpp"
+#include "granflow/hdf5_support.hpp"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <signal.h>
@@ -121,48 +124,6 @@ const std::vector<std::uint8_t>& CheckpointReader::bytes(const std::string& key)
 
 namespace {
 
-// HDF5's own shutdown at exit is turned off (see plugins/output/hdf5: it
-// crashes on a file it failed to close); errors are reported here, not printed.
-void quiet_hdf5() {
-  static const bool once = [] {
-    H5dont_atexit();
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)once;
-}
-
-herr_t innermost(unsigned, const H5E_error2_t* e, void* data) {
-  auto* out = static_cast<std::string*>(data);
-  if (out->empty() && e->desc && *e->desc) *out = e->desc;
-  return 0;
-}
-std::string reason() {
-  std::string d;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &d);
-  H5Eclear2(H5E_DEFAULT);
-  return d.empty() ? "unknown HDF5 error" : d;
-}
-
-struct Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id >= 0) close(id);
-  }
-  operator hid_t() const { return id; }
-};
-
-hid_t string_type() {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
 // Test hook (docs/architecture.md): GRANFLOW_TEST_KILL_IN_CHECKPOINT=N kills
 // the process with SIGKILL while it writes its N-th checkpoint, half way
 // through the temporary file, so the tests can check what a kill leaves.
@@ -176,47 +137,39 @@ void maybe_killed(int& written_values, std::size_t total) {
   }
 }
 
-void sync_path(const std::string& p, int flags) {
-  const int fd = ::open(p.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) throw RunError("cannot open " + p + " to sync it: " + std::strerror(errno));
-  const int rc = ::fsync(fd), err = errno;
-  ::close(fd);
-  if (rc != 0 && err != EINVAL) throw RunError("cannot sync " + p + ": " + std::strerror(err));
-}
-
 }  // namespace
 
 void write_checkpoint_file(const std::string& path, const CheckpointData& data) {
-  quiet_hdf5();
+  h5::quiet();
   const std::string tmp = path + ".tmp";
   auto fail = [&](const std::string& what) {
     ::unlink(tmp.c_str());
     throw RunError("cannot write checkpoint " + path + ": " + what + " (earlier checkpoints are left as they were)");
   };
   {
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    h5::Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_file_locking(fapl, false, true);
-    Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
-    if (f < 0) fail("cannot create " + tmp + ": " + reason());
-    Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    h5::Id f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
+    if (f < 0) fail("cannot create " + tmp + ": " + h5::reason());
+    h5::Id lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(lcpl, 1);
     {
-      Handle st(string_type(), H5Tclose);
-      Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-      Handle a(H5Acreate2(f, "format", st, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+      h5::Id st = h5::string_type();
+      h5::Id space(H5Screate(H5S_SCALAR), H5Sclose);
+      h5::Id a(H5Acreate2(f, "format", st, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
       const char* fmt = kCheckpointFormat;
-      if (a < 0 || H5Awrite(a, st, &fmt) < 0) fail(reason());
+      if (a < 0 || H5Awrite(a, st, &fmt) < 0) fail(h5::reason());
     }
     int written = 0;
     for (const auto& [key, v] : data) {
       maybe_killed(written, data.size());
       using K = CheckpointValue::Kind;
       if (v.kind == K::text) {
-        Handle st(string_type(), H5Tclose);
-        Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-        Handle d(H5Dcreate2(f, key.c_str(), st, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+        h5::Id st = h5::string_type();
+        h5::Id space(H5Screate(H5S_SCALAR), H5Sclose);
+        h5::Id d(H5Dcreate2(f, key.c_str(), st, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
         const char* p = v.text.c_str();
-        if (d < 0 || H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) fail(key + ": " + reason());
+        if (d < 0 || H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) fail(key + ": " + h5::reason());
         continue;
       }
       const void* buf = nullptr;
@@ -241,24 +194,14 @@ void write_checkpoint_file(const std::string& path, const CheckpointData& data) 
       const std::size_t cols = v.columns > 1 ? v.columns : 1;
       if (n % cols != 0) throw std::logic_error("checkpoint value '" + key + "' is not a whole number of rows");
       hsize_t dims[2] = {n / cols, cols};
-      Handle space(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr), H5Sclose);
-      Handle d(H5Dcreate2(f, key.c_str(), ftype, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-      if (d < 0 || (n > 0 && H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)) fail(key + ": " + reason());
+      h5::Id space(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr), H5Sclose);
+      h5::Id d(H5Dcreate2(f, key.c_str(), ftype, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (d < 0 || (n > 0 && H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0))
+        fail(key + ": " + h5::reason());
     }
-    const hid_t id = f.id;
-    f.id = -1;
-    if (H5Fclose(id) < 0) fail(reason());
+    if (H5Fclose(f.release()) < 0) fail(h5::reason());  // closed here, so that a failure is seen
   }
-  try {
-    sync_path(tmp, O_RDONLY);
-  } catch (const RunError& e) {
-    fail(e.what());
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0)
-    fail(std::string("cannot rename the temporary file: ") + std::strerror(errno));
-  // The rename reaches the disk with the folder's own sync.
-  const fs::path dir = fs::path(path).parent_path();
-  sync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
+  if (std::string why = replace_durably(tmp, path); !why.empty()) fail(why);
 }
 
 namespace {
@@ -637,9 +580,9 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     return refuse("is a soft or external link; a checkpoint holds only groups and datasets");
   // (its object header, and a group's name heap, before HDF5 loads them: RawChecks)
   if (std::string p = visit->raw->object_header_problem(link->u.address); !p.empty()) return refuse(p);
-  Handle obj(H5Oopen(root, name, H5P_DEFAULT), H5Oclose);
+  h5::Id obj(H5Oopen(root, name, H5P_DEFAULT), H5Oclose);
   if (obj < 0) {
-    visit->error = std::string("cannot open '") + name + "': " + reason();
+    visit->error = std::string("cannot open '") + name + "': " + h5::reason();
     return -1;
   }
   if (H5Iget_type(obj) == H5I_GROUP) {
@@ -647,10 +590,11 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     return 0;
   }
   if (H5Iget_type(obj) != H5I_DATASET) return 0;
-  Handle type(H5Dget_type(obj), H5Tclose);
-  Handle space(H5Dget_space(obj), H5Sclose);
-  Handle dcpl(H5Dget_create_plist(obj), H5Pclose);
-  if (type < 0 || space < 0 || dcpl < 0) return refuse("has a type, shape or layout that does not read: " + reason());
+  h5::Id type(H5Dget_type(obj), H5Tclose);
+  h5::Id space(H5Dget_space(obj), H5Sclose);
+  h5::Id dcpl(H5Dget_create_plist(obj), H5Pclose);
+  if (type < 0 || space < 0 || dcpl < 0)
+    return refuse("has a type, shape or layout that does not read: " + h5::reason());
   // What the writer writes (contiguous values, or small ones in the object
   // header), and nothing that makes HDF5 reach further: no chunks and filters
   // (their decoders run on the file's bytes), no external storage.
@@ -677,7 +621,7 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     // H5Dread writes one pointer per element: exactly one string, as
     // written; and of 1-byte characters (HDF5 allocates the stored length
     // times the character size).
-    Handle st(string_type(), H5Tclose);
+    h5::Id st = h5::string_type();
     if (H5Tequal(type, st) <= 0 || extent != H5S_SCALAR)
       return refuse("holds " +
                     (extent != H5S_SCALAR           ? std::string("an array of strings")
@@ -755,7 +699,7 @@ herr_t read_one(hid_t root, const char* name, const H5L_info_t* link, void* op) 
     if (n > 0) rc = H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
   }
   if (rc < 0) {
-    visit->error = std::string("cannot read '") + name + "': " + reason();
+    visit->error = std::string("cannot read '") + name + "': " + h5::reason();
     return -1;
   }
   (*visit->data)[name] = std::move(v);
@@ -769,12 +713,12 @@ std::string format_of(hid_t f, RawChecks& raw, bool& odd, std::string& damage) {
   std::string fmt;
   odd = false;
   if (H5Aexists(f, "format") > 0) {
-    Handle a(H5Aopen(f, "format", H5P_DEFAULT), H5Aclose);
-    Handle type(a >= 0 ? H5Aget_type(a) : -1, H5Tclose);
-    Handle space(a >= 0 ? H5Aget_space(a) : -1, H5Sclose);
+    h5::Id a(H5Aopen(f, "format", H5P_DEFAULT), H5Aclose);
+    h5::Id type(a >= 0 ? H5Aget_type(a) : -1, H5Tclose);
+    h5::Id space(a >= 0 ? H5Aget_space(a) : -1, H5Sclose);
     // (H5Aread writes one pointer per element: only a single string is read,
     // and only once its descriptor and heap are checked: RawChecks)
-    Handle st(string_type(), H5Tclose);
+    h5::Id st = h5::string_type();
     odd = type < 0 || space < 0 || H5Tequal(type, st) <= 0 || H5Sget_simple_extent_type(space) != H5S_SCALAR;
     H5O_info_t root{};
     std::uint64_t value = 0, length = 0;
@@ -809,8 +753,8 @@ CheckpointData read_checkpoint(RawBytes& raw, const SourceLocation& where, const
                                   "); give a checkpoint_*.h5 a run wrote");
     throw damaged(where, p);
   }
-  Handle f(open(), H5Fclose);
-  if (f < 0) throw damaged(where, reason());
+  h5::Id f(open(), H5Fclose);
+  if (f < 0) throw damaged(where, h5::reason());
   {
     bool odd = false;
     std::string damage;
@@ -825,14 +769,14 @@ CheckpointData read_checkpoint(RawBytes& raw, const SourceLocation& where, const
   CheckpointData data;
   Visit visit{&data, &checks, {}, raw.size(), raw.size()};
   if (H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, read_one, &visit) < 0)
-    throw damaged(where, visit.error.empty() ? reason() : visit.error);
+    throw damaged(where, visit.error.empty() ? h5::reason() : visit.error);
   return data;
 }
 
 }  // namespace
 
 CheckpointData read_checkpoint_file(const std::string& path) {
-  quiet_hdf5();
+  h5::quiet();
   const SourceLocation where{path, 0, 0};
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
@@ -846,14 +790,14 @@ CheckpointData read_checkpoint_file(const std::string& path) {
   if (ec) throw InputError(where, "cannot read the checkpoint: " + ec.message());
   RawBytes raw(path, file_bytes);
   return read_checkpoint(raw, where, [&] {
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    h5::Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_file_locking(fapl, false, true);
     return H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
   });
 }
 
 CheckpointData read_checkpoint_image(const void* bytes, std::size_t size, const std::string& name) {
-  quiet_hdf5();
+  h5::quiet();
   const SourceLocation where{name, 0, 0};
   // The signature where H5Fis_hdf5 looks for it: at 0, 512, 1024, 2048, ...
   static const char kSignature[8] = {'\211', 'H', 'D', 'F', '\r', '\n', '\032', '\n'};
@@ -864,7 +808,7 @@ CheckpointData read_checkpoint_image(const void* bytes, std::size_t size, const 
     throw InputError(where, "not a granflow checkpoint (not an HDF5 file); give a checkpoint_*.h5 a run wrote");
   RawBytes raw(bytes, size);
   return read_checkpoint(raw, where, [&]() -> hid_t {
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    h5::Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     // The core driver opens the image as a file, read-only, with no file behind it.
     if (H5Pset_fapl_core(fapl, 1 << 16, false) < 0 || H5Pset_file_image(fapl, const_cast<void*>(bytes), size) < 0)
       return -1;

@@ -49,24 +49,30 @@
 // holds in memory reaches the disk and the snapshots already there stay
 // readable; the run then stops with an error naming the file.
 #include <dlfcn.h>
-#include <fcntl.h>
+#include <fcntl.h>  // posix_fallocate
 #include <hdf5.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <numeric>
-#include <sstream>
 
+#include <granflow/durable_file.hpp>
+#include <granflow/hdf5_support.hpp>
 #include <granflow/plugin.hpp>
 
+#include "xdmf.hpp"
+
 using namespace granflow;
+using granflow::h5::Id;
+using granflow::hdf5_output::link_name;
+using granflow::hdf5_output::SnapshotRecord;
+using granflow::hdf5_output::xdmf_text;
 namespace fs = std::filesystem;
 
 namespace {
@@ -74,102 +80,12 @@ namespace {
 const std::vector<std::string> kFields{"position", "velocity", "angular_velocity", "radius", "species", "id"};
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are written as N x 3 doubles");
 
-// An HDF5 identifier closed by its own close function.
-class Id {
- public:
-  Id() = default;
-  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = H5I_INVALID_HID; }
-  Id& operator=(Id&& o) noexcept {
-    std::swap(id_, o.id_);
-    std::swap(close_, o.close_);
-    return *this;
-  }
-  ~Id() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-  hid_t get() const { return id_; }
-  hid_t release() {
-    hid_t id = id_;
-    id_ = H5I_INVALID_HID;
-    return id;
-  }
-  operator hid_t() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-// The innermost message of HDF5's error stack (usually the system's reason).
-herr_t walk_error(unsigned, const H5E_error2_t* e, void* data) {
-  auto* out = static_cast<std::string*>(data);
-  if (out->empty() && e->desc && *e->desc) *out = e->desc;  // the first is the innermost
-  return 0;
-}
-std::string hdf5_reason() {
-  std::string desc;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walk_error, &desc);
-  H5Eclear2(H5E_DEFAULT);
-  // System errors read "... errno = 27, error message = 'File too large', ...".
-  const std::string key = "error message = '";
-  if (auto p = desc.find(key); p != std::string::npos) {
-    auto q = desc.find('\'', p + key.size());
-    return desc.substr(p + key.size(), q == std::string::npos ? std::string::npos : q - p - key.size());
-  }
-  return desc.empty() ? "unknown HDF5 error" : desc;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-// HDF5 link names may not hold '/' (a path separator) nor be "."; instance names are free text.
-std::string link_name(std::string s) {
-  std::replace(s.begin(), s.end(), '/', '_');
-  return s == "." || s.empty() ? "_" : s;
-}
-// Shortest text that reads back as the same double.
-std::string num(double v) {
-  char b[40];
-  auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
-
-// HDF5 is never shut down nor unloaded in a run that used it. HDF5 closes
-// the files still open when it shuts down (at exit, or when this plugin and
-// with it the library are unloaded), and one it failed to close before (a
-// write refused by a full disk or a file-size limit) crashes it there: the
-// user would see a segmentation fault instead of the error. So its shutdown
-// at exit is turned off and this plugin (with the library) stays loaded;
-// every file a writer finishes is closed explicitly, and the system closes
-// anything left at exit.
+// HDF5 is never shut down nor unloaded in a run that used it: its shutdown
+// at exit is off (h5::quiet says why), and so is the one when this plugin,
+// and with it the library, is unloaded: the plugin stays loaded.
 void hold_hdf5() {
   static const bool held = [] {
-    H5dont_atexit();  // fails (harmlessly) when the program had started HDF5 already
+    h5::quiet();  // (which also has HDF5 print no error stacks: the writer reports each, naming the file)
     Dl_info self{};
     if (dladdr(reinterpret_cast<void*>(&hold_hdf5), &self) && self.dli_fname)
       dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
@@ -239,8 +155,6 @@ class Hdf5Writer final : public Component {
                     "the XDMF sidecar places particles by their position: add `position` to fields, or "
                     "set `xdmf: false`");
     hold_hdf5();
-    // This writer reports HDF5 errors itself, as one message naming the file.
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     every_ = b.every;
   }
 
@@ -347,7 +261,7 @@ class Hdf5Writer final : public Component {
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_file_locking(fapl, false, true);
     hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
-    if (f < 0) fail(path_, "cannot reopen", hdf5_reason());
+    if (f < 0) fail(path_, "cannot reopen", h5::reason());
     file_id_ = Id(f, H5Fclose);
     auto open_group = [&](hid_t parent, const std::string& name) {
       return Id(check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "a group"), H5Gclose);
@@ -397,7 +311,11 @@ class Hdf5Writer final : public Component {
   bool want(const std::string& f) const { return std::find(fields_.begin(), fields_.end(), f) != fields_.end(); }
 
   [[noreturn]] void fail(const fs::path& file, const std::string& what, const std::string& reason) const {
-    throw RunError("component '" + instance_ + "' (" + type_ + "): " + what + " " + file.string() + ": " + reason +
+    fail_because(what + " " + file.string() + ": " + reason);
+  }
+  // `why` names the file: "cannot write F: reason".
+  [[noreturn]] void fail_because(const std::string& why) const {
+    throw RunError("component '" + instance_ + "' (" + type_ + "): " + why +
                    (snapshots_written_.empty()       ? std::string()
                     : snapshots_written_.size() == 1 ? std::string(" (the snapshot written before stays readable)")
                                                      : " (the " + std::to_string(snapshots_written_.size()) +
@@ -405,27 +323,21 @@ class Hdf5Writer final : public Component {
   }
   // Throws a RunError naming the file when an HDF5 call failed.
   hid_t check(hid_t id, const char* what) const {
-    if (id < 0) fail(path_, std::string("cannot write ") + what + " to", hdf5_reason());
+    if (id < 0) fail(path_, std::string("cannot write ") + what + " to", h5::reason());
     return id;
   }
   void check(herr_t rc, const char* what, int) const {
-    if (rc < 0) fail(path_, std::string("cannot write ") + what + " to", hdf5_reason());
+    if (rc < 0) fail(path_, std::string("cannot write ") + what + " to", h5::reason());
   }
 
   // ---- small HDF5 helpers ----------------------------------------------------------
   Id group(hid_t parent, const std::string& name) {
     return Id(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "a group"), H5Gclose);
   }
-  static Id vlen_string_type() {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, H5T_VARIABLE);
-    H5Tset_cset(t, H5T_CSET_UTF8);
-    return Id(t, H5Tclose);
-  }
   // Variable-length strings: their text lives in the global heap, so a long
   // scenario does not meet the 64 KiB limit of an attribute in the object header.
   void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& values, bool scalar = false) {
-    Id type = vlen_string_type();
+    Id type = h5::string_type();
     const hsize_t n = values.size();
     Id space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
     Id a(check(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), "an attribute"), H5Aclose);
@@ -508,7 +420,7 @@ class Hdf5Writer final : public Component {
     // on; it sees the file as of the last flush.
     H5Pset_file_locking(fapl, false, true);
     hid_t f = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
-    if (f < 0) fail(path_, "cannot create", hdf5_reason());
+    if (f < 0) fail(path_, "cannot create", h5::reason());
     file_id_ = Id(f, H5Fclose);
 
     const RunInfo& info = ctx.settings.run_info;
@@ -529,7 +441,7 @@ class Hdf5Writer final : public Component {
     std::vector<std::string> keep = sp.names();
     names.reserve(keep.size());
     for (const auto& n : keep) names.push_back(n.c_str());
-    Id st = vlen_string_type();
+    Id st = h5::string_type();
     dataset(species, "names", st, st, names.data(), {keep.size()});
     std::vector<double> rho[4];
     for (int s = 0; s < sp.size(); ++s) {
@@ -598,13 +510,6 @@ class Hdf5Writer final : public Component {
     ++rows_;
     last_row_step_ = step;
   }
-
-  struct SnapshotRecord {
-    std::string name;
-    double time;
-    std::size_t n;
-    bool grid;
-  };
 
   void write_snapshot(const RunContext& ctx) {
     char name[32];
@@ -696,111 +601,11 @@ class Hdf5Writer final : public Component {
     if (sync && fd >= 0 && ::fsync(fd) != 0 && errno != EINVAL) fail(path_, "cannot sync", std::strerror(errno));
   }
 
-  // ---- XDMF --------------------------------------------------------------------------
-  std::string data_item(const std::string& dims, const char* type, int precision, const std::string& path) const {
-    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
-           std::to_string(precision) + "\" Format=\"HDF\">" + xml_escape(file_ + ":" + path) + "</DataItem>";
-  }
-
-  std::string xdmf_text(const RunContext& ctx) const {
-    std::ostringstream x;
-    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
-    x << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const auto& s : snapshots_written_) {
-      const std::string base = "/snapshots/" + s.name + "/", n = std::to_string(s.n);
-      x << "   <Grid Name=\"particles_" << s.name << "\" GridType=\"Uniform\">\n";
-      x << "    <Time Value=\"" << num(s.time) << "\"/>\n";
-      x << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n";
-      x << "    <Geometry GeometryType=\"XYZ\">" << data_item(n + " 3", "Float", 8, base + "position")
-        << "</Geometry>\n";
-      for (const char* f : {"velocity", "angular_velocity"})
-        if (want(f))
-          x << "    <Attribute Name=\"" << f << "\" AttributeType=\"Vector\" Center=\"Node\">"
-            << data_item(n + " 3", "Float", 8, base + f) << "</Attribute>\n";
-      if (want("radius"))
-        x << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">"
-          << data_item(n, "Float", 8, base + "radius") << "</Attribute>\n";
-      if (want("species"))
-        x << "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\">"
-          << data_item(n, "Int", 4, base + "species") << "</Attribute>\n";
-      if (want("id"))
-        x << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">"
-          << data_item(n, "Int", 8, base + "id") << "</Attribute>\n";
-      x << "   </Grid>\n";
-    }
-    x << "  </Grid>\n";
-    if (ctx.state.grid && grid_group_.valid()) {
-      const GridFields& gf = *ctx.state.grid;
-      const GridSpec& g = gf.spec();
-      const std::string cells =
-          std::to_string(g.cells[2]) + " " + std::to_string(g.cells[1]) + " " + std::to_string(g.cells[0]);
-      const std::string nodes =
-          std::to_string(g.cells[2] + 1) + " " + std::to_string(g.cells[1] + 1) + " " + std::to_string(g.cells[0] + 1);
-      // XDMF lists CoRectMesh origin and spacing slowest axis first: z, y, x.
-      const std::string origin = num(g.origin.z()) + " " + num(g.origin.y()) + " " + num(g.origin.x());
-      const std::string spacing = num(g.spacing.z()) + " " + num(g.spacing.y()) + " " + num(g.spacing.x());
-      x << "  <Grid Name=\"gas\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-      for (const auto& s : snapshots_written_) {
-        if (!s.grid) continue;
-        x << "   <Grid Name=\"gas_" << s.name << "\" GridType=\"Uniform\">\n";
-        x << "    <Time Value=\"" << num(s.time) << "\"/>\n";
-        x << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes << "\"/>\n";
-        x << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-          << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">" << origin
-          << "</DataItem>\n"
-          << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">" << spacing
-          << "</DataItem>\n    </Geometry>\n";
-        const auto names = gf.names();
-        for (std::size_t f = 0; f < names.size(); ++f) {
-          const int c = gf.components(static_cast<int>(f));
-          if (c != 1 && c != 3) continue;  // XDMF has scalars and 3-vectors; the .h5 has every field
-          const std::string path = "/grid/" + s.name + "/" + link_name(names[f]);
-          x << "    <Attribute Name=\"" << xml_escape(names[f]) << "\" AttributeType=\""
-            << (c == 1 ? "Scalar" : "Vector") << "\" Center=\"Cell\">"
-            << data_item(c == 1 ? cells : cells + " 3", "Float", 8, path) << "</Attribute>\n";
-        }
-        x << "   </Grid>\n";
-      }
-      x << "  </Grid>\n";
-    }
-    x << " </Domain>\n</Xdmf>\n";
-    return x.str();
-  }
-
   // Atomic: a reader sees the old sidecar or the new one, never half of one.
   void write_xdmf(const RunContext& ctx) {
-    const std::string text = xdmf_text(ctx);
-    const fs::path tmp = xmf_path_.string() + ".tmp";
-    auto fail_xmf = [&](const char* what, int err) {
-      ::unlink(tmp.c_str());
-      fail(xmf_path_, what, std::strerror(err));
-    };
-    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) fail(tmp, "cannot create", std::strerror(errno));
-    std::size_t done = 0;
-    while (done < text.size()) {
-      ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) {
-        const int err = w < 0 ? errno : EIO;
-        ::close(fd);
-        fail_xmf("cannot write", err);
-      }
-      done += static_cast<std::size_t>(w);
-    }
-    if (::fsync(fd) != 0) {
-      const int err = errno;
-      ::close(fd);
-      fail_xmf("cannot sync", err);
-    }
-    if (::close(fd) != 0) fail_xmf("cannot write", errno);
-    if (::rename(tmp.c_str(), xmf_path_.c_str()) != 0) fail_xmf("cannot replace", errno);
-    // The rename itself reaches the disk with the folder's own sync.
-    int dir = ::open(xmf_path_.parent_path().empty() ? "." : xmf_path_.parent_path().c_str(), O_RDONLY | O_CLOEXEC);
-    if (dir >= 0) {
-      ::fsync(dir);
-      ::close(dir);
-    }
+    const GridFields* grid = ctx.state.grid && grid_group_.valid() ? &*ctx.state.grid : nullptr;
+    const std::string why = write_durably(xmf_path_, xdmf_text(file_, snapshots_written_, fields_, grid));
+    if (!why.empty()) fail_because(why);
   }
 
   // ---- closing -----------------------------------------------------------------------
@@ -827,7 +632,7 @@ class Hdf5Writer final : public Component {
     }
     const hid_t f = file_id_.release();  // closed here, so that a failure is seen
     if (H5Fclose(f) < 0) {
-      const std::string why = hdf5_reason();
+      const std::string why = h5::reason();
       // Still open inside HDF5: let it go without writing (it would
       // otherwise be closed, and fail again, when the library unloads).
       file_id_ = Id(f, H5Fclose);
