@@ -86,6 +86,24 @@ inline std::unique_ptr<Built> build(const std::string& text, const fs::path& dir
   return b;
 }
 
+// Builds the scene, sets it up (insertion, the first forces, the walls'
+// check) and runs `steps` steps: what the insertion fuzzers do with each
+// input. An InputError naming the file is the expected outcome for a bad
+// input, a RunError for one that reads but makes no physics (the watchdog,
+// the time-step guard); anything else, a crash or a sanitizer report is a bug.
+inline void run_scene(const std::string& text, const fs::path& dir, std::int64_t steps) {
+  try {
+    auto b = build(text, dir);
+    b->sim->setup_only();
+    b->sim->advance(steps);
+    outcome("ran");
+  } catch (const InputError& e) {
+    outcome(e.what());
+  } catch (const RunError& e) {
+    outcome(e.what());
+  }
+}
+
 // The checkpoint fuzzers' scene, read once.
 inline const std::string& checkpoint_scene() {
   static const std::string text = [] {

@@ -26,15 +26,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       "  box: {type: box, lo: [-1, -1, -1], hi: [1, 1, 1]}\n"
       "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.9, friction: 0.3}\n"
       "  integrator: {type: velocity_verlet}\n";
-  try {
-    auto b = fuzz::build(scene, fuzz::temp_dir());
-    b->sim->setup_only();
-    b->sim->advance(3);
-    fuzz::outcome("ran");
-  } catch (const granflow::InputError& e) {
-    fuzz::outcome(e.what());
-  } catch (const granflow::RunError& e) {
-    fuzz::outcome(e.what());
-  }
+  fuzz::run_scene(scene, fuzz::temp_dir(), 3);
   return 0;
 }

@@ -64,15 +64,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string list = data[0] % 2 == 0 ? std::string(reinterpret_cast<const char*>(data + 1), size - 1)
                                             : list_of_records(data + 1, size - 1);
-  try {
-    auto b = fuzz::build(kScene + list, fuzz::temp_dir());
-    b->sim->setup_only();
-    b->sim->advance(3);
-    fuzz::outcome("ran");
-  } catch (const granflow::InputError& e) {
-    fuzz::outcome(e.what());
-  } catch (const granflow::RunError& e) {
-    fuzz::outcome(e.what());
-  }
+  fuzz::run_scene(kScene + list, fuzz::temp_dir(), 3);
   return 0;
 }

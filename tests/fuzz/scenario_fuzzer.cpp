@@ -6,24 +6,12 @@
 #include <cstdint>
 #include <string>
 
-#include "granflow/plugin_loader.hpp"
-#include "granflow/scenario.hpp"
-#include "granflow/simulation.hpp"
+#include "fuzz_support.hpp"
 
 using namespace granflow;
 
-namespace {
-// Holds every built-in plugin open for the whole session, so that each input's
-// fresh loader only bumps a reference count instead of mapping the files again.
-struct Keeper {
-  Registry registry;
-  PluginLoader loader{registry};
-  Keeper() { loader.load_all(); }
-};
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static Keeper keeper;
+  fuzz::keep_plugins();
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     Registry registry;
