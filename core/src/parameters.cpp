@@ -211,6 +211,20 @@ const ParamSpec* ParamSchema::find(const std::string& name) const {
     if (s.name == name) return &s;
   return nullptr;
 }
+ParamSchema ParamSchema::optional_subset(const std::vector<std::string>& names, std::string doc) const {
+  ParamSchema out(std::move(doc));
+  for (const auto& name : names) {
+    const ParamSpec* spec = find(name);
+    if (!spec || out.find(name))
+      throw std::logic_error("optional_subset: '" + name + "' is " + (spec ? "listed twice" : "not declared"));
+    ParamSpec copy = *spec;
+    copy.required = false;
+    copy.has_default = false;
+    out.specs_.push_back(std::move(copy));
+  }
+  return out;
+}
+
 std::vector<std::string> ParamSchema::names() const {
   std::vector<std::string> n;
   for (const auto& s : specs_) n.push_back(s.name);

@@ -19,6 +19,56 @@
 
 namespace granflow {
 
+// A contact law's parameters, declared once: each number a scene may set,
+// with the member of the law's `Input` it fills, its unit, range, default
+// and description. From this one declaration come the law's schema, the
+// per-pair and per-wall overrides (the same parameters, all optional: unset
+// ones are the law's own; overrides()) and the reading of any of those
+// blocks into an Input (read()).
+//     static const LawParameters<MaterialInput>& parameters() {
+//       static const auto p = [] {
+//         LawParameters<MaterialInput> d("Hertz-Mindlin contacts ...");
+//         d.number("young_modulus", &MaterialInput::E, "Pa").make_required().above(0).describe("Young's modulus E");
+//         ...
+//         return d;
+//       }();
+//       return p;
+//     }
+template <class Input>
+class LawParameters {
+ public:
+  explicit LawParameters(std::string doc) : schema_(std::move(doc)) {}
+
+  ParamSpec& number(std::string name, double Input::*member, std::string unit = "") {
+    members_.push_back({name, member});
+    return schema_.number(std::move(name), std::move(unit));
+  }
+
+  // The law's own parameters (a law adds what pairs and walls cannot
+  // override, such as the neighbour skin, then add_pair_and_wall_lists).
+  const ParamSchema& schema() const { return schema_; }
+  // What a `pairs` or `walls` entry may set: every parameter declared here.
+  ParamSchema overrides() const {
+    std::vector<std::string> names;
+    for (const auto& m : members_) names.push_back(m.name);
+    return schema_.optional_subset(names);
+  }
+  // `base` with the values `block` sets (or defaults, for the law's own block).
+  Input read(const Parameters& block, Input base) const {
+    for (const auto& m : members_)
+      if (block.has(m.name)) base.*m.member = block.number(m.name);
+    return base;
+  }
+
+ private:
+  struct Member {
+    std::string name;
+    double Input::*member;
+  };
+  ParamSchema schema_;
+  std::vector<Member> members_;
+};
+
 // Adds the `pairs` and `walls` lists to a law's schema; `overrides` declares
 // the parameters a pair or wall may set (all optional).
 inline void add_pair_and_wall_lists(ParamSchema& schema, const ParamSchema& overrides) {

@@ -86,6 +86,11 @@ class ParamSchema {
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& name) const;
+  // The parameters `names`, declared as here (unit, range, description) but
+  // all optional and without defaults: what a block that overrides some of
+  // them for a subset (a species pair, some walls) may set. A name this
+  // schema does not declare is a programming error (std::logic_error).
+  ParamSchema optional_subset(const std::vector<std::string>& names, std::string doc = "") const;
   std::vector<std::string> names() const;
   const std::string& doc() const { return doc_; }
   void set_doc(std::string d) { doc_ = std::move(d); }

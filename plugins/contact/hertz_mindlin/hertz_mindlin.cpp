@@ -44,34 +44,32 @@ Material make_material(const MaterialInput& in) {
           in.nu};
 }
 
-MaterialInput read(const Parameters& p, const MaterialInput& base) {
-  MaterialInput in = base;
-  if (p.has("young_modulus")) in.E = p.number("young_modulus");
-  if (p.has("poisson_ratio")) in.nu = p.number("poisson_ratio");
-  if (p.has("restitution")) in.e = p.number("restitution");
-  if (p.has("friction")) in.mu = p.number("friction");
-  return in;
+// Every parameter a scene, a species pair or a wall may set, declared once.
+const LawParameters<MaterialInput>& parameters() {
+  static const auto declared = [] {
+    LawParameters<MaterialInput> d(
+        "Hertz-Mindlin contacts (Tsuji damping) with tangential history and Coulomb sliding.");
+    d.number("young_modulus", &MaterialInput::E, "Pa").make_required().above(0).describe("Young's modulus E");
+    d.number("poisson_ratio", &MaterialInput::nu).make_required().at_least(0).below(0.5).describe("Poisson ratio nu");
+    d.number("restitution", &MaterialInput::e)
+        .make_required()
+        .above(0)
+        .at_most(1)
+        .describe("normal restitution e (sets the damping)");
+    d.number("friction", &MaterialInput::mu).default_number(0).at_least(0).describe("Coulomb friction coefficient mu");
+    return d;
+  }();
+  return declared;
 }
 
-ParamSchema overrides() {
-  ParamSchema s;
-  s.number("young_modulus", "Pa").above(0).describe("Young's modulus E");
-  s.number("poisson_ratio").at_least(0).below(0.5).describe("Poisson ratio nu");
-  s.number("restitution").above(0).at_most(1).describe("normal restitution e");
-  s.number("friction").at_least(0).describe("Coulomb friction coefficient mu");
-  return s;
-}
+MaterialInput read(const Parameters& p, const MaterialInput& base) { return parameters().read(p, base); }
 
 class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Material> {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Hertz-Mindlin contacts (Tsuji damping) with tangential history and Coulomb sliding.");
-    s.number("young_modulus", "Pa").make_required().above(0).describe("Young's modulus E");
-    s.number("poisson_ratio").make_required().at_least(0).below(0.5).describe("Poisson ratio nu");
-    s.number("restitution").make_required().above(0).at_most(1).describe("normal restitution e (sets the damping)");
-    s.number("friction").default_number(0).at_least(0).describe("Coulomb friction coefficient mu");
+    ParamSchema s = parameters().schema();
     s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
-    add_pair_and_wall_lists(s, overrides());
+    add_pair_and_wall_lists(s, parameters().overrides());
     return s;
   }
 

@@ -58,52 +58,46 @@ Law make_law(const LawInput& in) {
   return l;
 }
 
+// Every parameter a scene, a species pair or a wall may set, declared once.
+const LawParameters<LawInput>& parameters() {
+  static const auto declared = [] {
+    LawParameters<LawInput> d("Linear spring-dashpot contacts with tangential spring history and Coulomb sliding.");
+    d.number("stiffness", &LawInput::kn, "N/m").make_required().above(0).describe("normal stiffness k_n");
+    d.number("tangential_stiffness", &LawInput::kt, "N/m")
+        .above(0)
+        .describe("tangential stiffness k_t (default: (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e))");
+    d.number("restitution", &LawInput::e).make_required().above(0).at_most(1).describe("normal restitution e");
+    d.number("tangential_restitution", &LawInput::b0)
+        .default_number(1)
+        .above(0)
+        .at_most(1)
+        .describe("tangential restitution b0 (1: no tangential damping)");
+    d.number("friction", &LawInput::mu)
+        .default_number(0)
+        .at_least(0)
+        .describe("Coulomb friction coefficient mu (0: no tangential force)");
+    return d;
+  }();
+  return declared;
+}
+
 // `base` with the values `p` sets; k_t is re-derived when k_n, e or b0 change
 // and k_t is not given in the same block.
 LawInput read(const Parameters& p, const LawInput& base) {
-  LawInput in = base;
-  if (p.has("stiffness")) in.kn = p.number("stiffness");
-  if (p.has("restitution")) in.e = p.number("restitution");
-  if (p.has("tangential_restitution")) in.b0 = p.number("tangential_restitution");
-  if (p.has("friction")) in.mu = p.number("friction");
-  if (p.has("tangential_stiffness")) {
+  LawInput in = parameters().read(p, base);
+  if (p.has("tangential_stiffness"))
     in.kt_given = true;
-    in.kt = p.number("tangential_stiffness");
-  } else if (p.has("stiffness") || p.has("restitution") || p.has("tangential_restitution")) {
+  else if (p.has("stiffness") || p.has("restitution") || p.has("tangential_restitution"))
     in.kt_given = false;
-  }
   return in;
-}
-
-ParamSchema overrides() {
-  ParamSchema s;
-  s.number("stiffness", "N/m").above(0).describe("normal stiffness k_n");
-  s.number("tangential_stiffness", "N/m")
-      .above(0)
-      .describe("tangential stiffness k_t (default: derived from k_n, e, b0)");
-  s.number("restitution").above(0).at_most(1).describe("normal restitution e");
-  s.number("tangential_restitution").above(0).at_most(1).describe("tangential restitution b0");
-  s.number("friction").at_least(0).describe("Coulomb friction coefficient mu (0: no tangential force)");
-  return s;
 }
 
 class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInput, Law> {
  public:
   static ParamSchema schema() {
-    ParamSchema s("Linear spring-dashpot contacts with tangential spring history and Coulomb sliding.");
-    s.number("stiffness", "N/m").make_required().above(0).describe("normal stiffness k_n");
-    s.number("tangential_stiffness", "N/m")
-        .above(0)
-        .describe("tangential stiffness k_t (default: (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e))");
-    s.number("restitution").make_required().above(0).at_most(1).describe("normal restitution e");
-    s.number("tangential_restitution")
-        .default_number(1)
-        .above(0)
-        .at_most(1)
-        .describe("tangential restitution b0 (1: no tangential damping)");
-    s.number("friction").default_number(0).at_least(0).describe("Coulomb friction coefficient mu");
+    ParamSchema s = parameters().schema();
     s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
-    add_pair_and_wall_lists(s, overrides());
+    add_pair_and_wall_lists(s, parameters().overrides());
     return s;
   }
 
