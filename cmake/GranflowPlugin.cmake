@@ -14,6 +14,8 @@ function(granflow_add_plugin name)
   cmake_parse_arguments(GFP "NO_INSTALL" "OUTPUT_DIRECTORY" "" ${ARGN})
   set(target granflow_plugin_${name})
   add_library(${target} MODULE ${GFP_UNPARSED_ARGUMENTS})
+  # The plugin's name, typed once (GRANFLOW_PLUGIN in granflow/plugin.hpp reads it).
+  target_compile_definitions(${target} PRIVATE GRANFLOW_PLUGIN_NAME="${name}")
   if(TARGET granflow_core)
     target_link_libraries(${target} PRIVATE granflow_core)
   else()

@@ -70,9 +70,9 @@ std::string section_reference(const std::string& name, const std::string& intro,
 
 std::string component_reference(const ComponentInfo& c) {
   std::ostringstream out;
-  out << "### `" << c.name << "`\n\n" << c.doc << "\n\n";
-  out << "Family: " << c.family << ". Plugin: `" << c.plugin << "`. Stages: " << stage_mask_text(c.stages) << ".\n\n";
-  if (!c.schema.doc().empty()) out << c.schema.doc() << "\n\n";
+  out << "### `" << c.name << "`\n\n" << c.schema.doc() << "\n\n";
+  out << "Family: " << family_name(c.family) << ". Plugin: `" << c.plugin << "`. Stages: " << stage_mask_text(c.stages)
+      << ".\n\n";
   out << schema_markdown(c.schema) << "\n";
   return out.str();
 }
@@ -188,8 +188,8 @@ int cmd_describe(const std::vector<std::string>& args) {
                              " (components: " + join(reg.names()) +
                              "; sections: simulation, species, plugins, components)");
   }
-  std::cout << c->name << " (" << c->family << ", plugin " << c->plugin << ")\n  " << c->doc << "\n";
-  if (!c->schema.doc().empty()) std::cout << "  " << c->schema.doc() << "\n";
+  std::cout << c->name << " (" << family_name(c->family) << ", plugin " << c->plugin << ")\n  " << c->schema.doc()
+            << "\n";
   std::cout << "  stages: " << stage_mask_text(c->stages) << "\n\nparameters:\n" << schema_text(c->schema);
   return 0;
 }
@@ -205,11 +205,10 @@ int cmd_plugins(const std::vector<std::string>& args) {
   for (const auto& d : loader.search_dirs()) std::cout << (first ? "" : ", ") << d.string(), first = false;
   std::cout << "\n\n";
   for (const auto& p : loader.loaded()) {
-    std::cout << p.name << " " << p.version << "  (API " << p.api_version << ", " << p.path.string() << ")\n  "
-              << p.description << "\n";
+    std::cout << p.name << " " << p.version << "  (API " << p.api_version << ", " << p.path.string() << ")\n";
     for (const auto& c : p.components) {
       const ComponentInfo* info = reg.find(c);
-      std::cout << "    " << c << "  [" << info->family << "]  " << info->doc << "\n";
+      std::cout << "    " << c << "  [" << family_name(info->family) << "]  " << info->doc << "\n";
     }
   }
   for (const auto& f : failures) std::cout << "not loaded: " << f << "\n";

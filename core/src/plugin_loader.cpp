@@ -176,7 +176,6 @@ const PluginRecord& PluginLoader::load_file(const fs::path& file) {
   PluginRecord rec;
   rec.name = d->name ? d->name : "";
   rec.version = d->version ? d->version : "";
-  rec.description = d->description ? d->description : "";
   rec.api_version = d->api_version;
   rec.path = canon;
   for (const auto& r : loaded_)

@@ -461,8 +461,8 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   const ComponentSpec* integrator = nullptr;
   bool has_insertion = false;
   for (const auto& c : r.components) {
-    if (c.info->family == "insertion") has_insertion = true;
-    if (c.info->family != "integrator") continue;
+    if (c.info->family == Family::insertion) has_insertion = true;
+    if (c.info->family != Family::integrator) continue;
     if (integrator)
       throw InputError(c.location, "components '" + integrator->instance + "' and '" + c.instance +
                                        "' are both integrators; a scene has exactly one");
@@ -475,12 +475,12 @@ ResolvedScenario resolve_scenario(const Scenario& sc, Registry& registry, Plugin
   // The gas: at most one solver and one drag closure, and no closure without a solver.
   const ComponentSpec *gas = nullptr, *drag = nullptr;
   for (const auto& c : r.components) {
-    const ComponentSpec*& slot = c.info->family == "gas" ? gas : drag;
-    if (c.info->family != "gas" && c.info->family != "drag") continue;
+    const ComponentSpec*& slot = c.info->family == Family::gas ? gas : drag;
+    if (c.info->family != Family::gas && c.info->family != Family::drag) continue;
     if (slot)
       throw InputError(c.location,
                        "components '" + slot->instance + "' and '" + c.instance + "' are both " +
-                           (c.info->family == "gas" ? "gas solvers" : "drag closures") +
+                           (c.info->family == Family::gas ? "gas solvers" : "drag closures") +
                            "; a scene has at most one (set enabled: false on the other)",
                        c.instance);
     slot = &c;

@@ -24,7 +24,7 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
       rng_(r.settings.seed) {
   scenario_text_ = to_yaml(scenario.root);
   for (const auto& c : r.components)
-    if (c.enabled && c.info && c.info->family == "insertion")
+    if (c.enabled && c.info && c.info->family == Family::insertion)
       inserters_.push_back({c.instance, c.info->name, c.location});
   if (!options_.output_override.empty()) {
     settings_.output_dir = options_.output_override;  // the user's choice, anywhere
@@ -47,12 +47,13 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
   info.build_id = build_id();
   state_.species = r.species;
   state_.species_acceleration.assign(static_cast<std::size_t>(state_.species.size()), Vec3::Zero());
-  std::vector<std::pair<std::string, const Component*>> families;
+  std::vector<std::pair<Family, const Component*>> families;
   for (auto& c : r.components) {
     BuildContext b{c.instance, c.info->name, state_.species, settings_, c.every};
     scheduler_.add({c.instance, c.info->name, instantiate(*c.info, c.params, b), c.info->stages, c.every});
     families.emplace_back(c.info->family, scheduler_.entries().back().component.get());
-    if (c.info->family == "integrator" && (c.info->stages & bit(Stage::initial_integrate))) positions_lead_ = true;
+    if (c.info->family == Family::integrator && (c.info->stages & bit(Stage::initial_integrate)))
+      positions_lead_ = true;
   }
   time_ = settings_.start_time;
   check_resources(scenario, families);
@@ -62,11 +63,14 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
 // (docs/security.md): insertion first (the particle count), then the gas,
 // then the rest (writers, who see the count).
 void Simulation::check_resources(const Scenario& scenario,
-                                 const std::vector<std::pair<std::string, const Component*>>& families) {
+                                 const std::vector<std::pair<Family, const Component*>>& families) {
   ResourcePlan plan;
-  for (const char* pass : {"insertion", "gas", ""})
+  for (const int pass : {0, 1, 2})
     for (const auto& [family, c] : families)
-      if (pass[0] ? family == pass : family != "insertion" && family != "gas") c->plan(plan, settings_);
+      if (pass == 0   ? family == Family::insertion
+          : pass == 1 ? family == Family::gas
+                      : family != Family::insertion && family != Family::gas)
+        c->plan(plan, settings_);
   // The core's share per particle: state, neighbour list, contact history,
   // sorting scratch (48.6 MB peak for the 30,000-particle reference bed,
   // docs/performance.md, is about 1.1 kB a particle with the program itself).

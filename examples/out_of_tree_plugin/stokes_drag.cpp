@@ -22,10 +22,6 @@ struct StokesDrag {
   double factor;
 };
 
-void register_components(Registrar& r) {
-  r.add<DragLaw<StokesDrag>>("stokes_drag", "drag", "Stokes drag F = 3 pi mu d (u - v), an example closure");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("stokes_drag", "0.2.0", "Stokes drag example", register_components)
+GRANFLOW_PLUGIN("0.2.0", r.add<DragLaw<StokesDrag>>(Family::drag))

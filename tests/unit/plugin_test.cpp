@@ -34,7 +34,7 @@ TEST(Plugins, BuiltInPluginsLoadByNameAndRegisterTheirComponents) {
   ASSERT_EQ(r.components.size(), 1u);
   const ComponentInfo* g = reg.find("gravity");
   ASSERT_NE(g, nullptr);
-  EXPECT_EQ(g->family, "force");
+  EXPECT_EQ(g->family, Family::force);
   EXPECT_EQ(g->plugin, "gravity");
   EXPECT_EQ(g->stages, bit(Stage::setup) | bit(Stage::pre_force));  // (setup: it records g for the gas)
   EXPECT_EQ(&l.load("gravity"), &r);                                // loading twice is a no-op
@@ -121,4 +121,64 @@ TEST(Plugins, LibraryStaysLoadedWhileAComponentFromItLives) {
   EXPECT_DOUBLE_EQ(st.particles.force()[0].x(), -1.0);
   spring.reset();
   EXPECT_FALSE(is_loaded(so));  // unloaded with the last component
+}
+
+namespace {
+// A component whose schema is as `Schema` makes it (for the registrar's checks).
+template <ParamSchema (*Schema)()>
+struct Declared final : Component {
+  static ParamSchema schema() { return Schema(); }
+  static StageMask stages() { return bit(Stage::pre_force); }
+  Declared(const Parameters&, const BuildContext&) {}
+  void run(Stage, RunContext&) override {}
+};
+ParamSchema without_description() {
+  ParamSchema s;
+  s.number("k").describe("a constant");
+  return s;
+}
+ParamSchema undescribed_parameters() {
+  ParamSchema s("A component with parameters nobody explained.");
+  s.number("k", "N/m").default_number(1);
+  ParamSchema item("One item.");
+  item.string("name").describe("its name");
+  item.number("weight");
+  s.list_of_blocks("items", item).describe("the items");
+  return s;
+}
+ParamSchema described() {
+  ParamSchema s("Described. Every parameter too.");
+  s.number("k").describe("a constant");
+  return s;
+}
+std::string registration_error(void (*add)(Registrar&)) {
+  Registry reg;
+  Registrar r(reg, "example", nullptr);
+  try {
+    add(r);
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Every component and every parameter a scene can set has a description, or
+// the plugin does not load (issue 13: `granflow describe` and the reference
+// are written from them).
+TEST(Plugins, AComponentOrParameterWithoutADescriptionIsRefused) {
+  EXPECT_EQ(registration_error([](Registrar& r) { r.add<Declared<without_description>>(Family::force); }),
+            "component 'example' of plugin 'example' has no description: give its schema one, "
+            "ParamSchema s(\"What it models ...\")");
+  EXPECT_EQ(registration_error([](Registrar& r) { r.add<Declared<undescribed_parameters>>("other", Family::force); }),
+            "component 'other' of plugin 'example' declares parameters without a description (k, items[].weight); "
+            "describe each with .describe(\"...\")");
+  Registry reg;
+  Registrar r(reg, "example", nullptr);
+  r.add<Declared<described>>(Family::analysis);  // named as its plugin
+  const ComponentInfo* c = reg.find("example");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->family, Family::analysis);
+  EXPECT_EQ(c->doc, "Described.");  // (listings show the first sentence)
+  EXPECT_STREQ(family_name(Family::boundary), "boundary");
 }

@@ -36,7 +36,7 @@ std::unique_ptr<Simulation> recorder_sim(const std::string& components, Registry
   ComponentInfo info;
   info.default_every = default_every;
   info.name = "recorder";
-  info.family = "analysis";
+  info.family = Family::analysis;
   info.stages = Recorder::stages();
   info.create = [](const Parameters& p, const BuildContext& b) -> Component* { return new Recorder(p, b); };
   reg.add(info);

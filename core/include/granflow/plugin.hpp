@@ -1,9 +1,12 @@
-// What a plugin's source includes to export itself. One entry per plugin:
+// What a plugin's source includes to export itself: one line per plugin,
+// after its components,
 //
-//   static void register_components(granflow::Registrar& r) {
-//     r.add<Gravity>("gravity", "force", "Uniform gravity with per-species factors");
-//   }
-//   GRANFLOW_PLUGIN("gravity", "1.0.0", "Gravity body force", register_components)
+//   GRANFLOW_PLUGIN("1.0.0", r.add<Gravity>(Family::force))
+//
+// (several components: GRANFLOW_PLUGIN("1.0.0", r.add<A>(Family::force); r.add<B>("b", Family::analysis))).
+// The plugin's name is its folder's, which granflow_add_plugin(NAME ...)
+// passes as GRANFLOW_PLUGIN_NAME: typed once. Its components' descriptions
+// are their schemas' (registry.hpp).
 //
 // The macro exports one entry function (via BOOST_DLL_ALIAS) that returns a
 // plain descriptor: the plugin API version it was built against comes first,
@@ -20,19 +23,28 @@ struct granflow_plugin_descriptor {  // NOLINT(readability-identifier-naming)
   int api_version;
   const char* name;
   const char* version;
-  const char* description;
   void (*register_components)(granflow::Registrar&);
 };
 }
 
 #define GRANFLOW_PLUGIN_ENTRY_SYMBOL "granflow_plugin_entry"
 
-#define GRANFLOW_PLUGIN(NAME, VERSION, DESCRIPTION, REGISTER_FN)                                             \
-  namespace {                                                                                                \
-  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                                           \
-    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, (NAME), (VERSION), (DESCRIPTION), \
-                                              &(REGISTER_FN)};                                               \
-    return &d;                                                                                               \
-  }                                                                                                          \
-  }                                                                                                          \
+// Set by granflow_add_plugin (cmake/GranflowPlugin.cmake); a plugin built
+// any other way fails to compile, naming this identifier.
+#ifndef GRANFLOW_PLUGIN_NAME
+#define GRANFLOW_PLUGIN_NAME granflow_plugin_name_is_set_by_granflow_add_plugin_in_cmake
+#endif
+
+#define GRANFLOW_PLUGIN(VERSION, ...)                                                                       \
+  namespace {                                                                                               \
+  void granflow_register_components(granflow::Registrar& r) {                                               \
+    using granflow::Family;                                                                                 \
+    __VA_ARGS__;                                                                                            \
+  }                                                                                                         \
+  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                                          \
+    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, GRANFLOW_PLUGIN_NAME, (VERSION), \
+                                              &granflow_register_components};                               \
+    return &d;                                                                                              \
+  }                                                                                                         \
+  }                                                                                                         \
   BOOST_DLL_ALIAS(granflow_plugin_entry_impl, granflow_plugin_entry)

@@ -25,7 +25,6 @@ namespace granflow {
 struct PluginRecord {
   std::string name;
   std::string version;
-  std::string description;
   int api_version = 0;
   std::filesystem::path path;
   std::vector<std::string> components;

@@ -15,10 +15,12 @@ class shared_library;
 
 namespace granflow {
 
-// The families a component may belong to; the builder enforces scene-level
-// rules on some (exactly one integrator for a scene with particles).
-inline const std::vector<std::string> kComponentFamilies{"integrator", "force", "contact",  "drag",  "boundary",
-                                                         "insertion",  "gas",   "analysis", "output"};
+// The families a component belongs to; the builder enforces scene-level
+// rules on some (exactly one integrator for a scene with particles, one gas
+// solver and one drag closure at most).
+enum class Family { integrator, force, contact, drag, boundary, insertion, gas, analysis, output };
+// "integrator", "force", ... (as `granflow plugins` and the reference print them).
+const char* family_name(Family f);
 
 using ComponentPtr = std::shared_ptr<Component>;
 
@@ -27,8 +29,8 @@ struct ComponentInfo {
   // live in the plugin, which must stay loaded until they are gone.
   std::shared_ptr<boost::dll::shared_library> library;
   std::string name;
-  std::string family;
-  std::string doc;
+  Family family = Family::force;
+  std::string doc;  // the first sentence of the schema's description (for listings)
   StageMask stages = 0;
   long long default_every = 1;  // the type's own rate; a scene's `every`/`interval` overrides it
   ParamSchema schema;
@@ -63,18 +65,24 @@ class Registrar {
   Registrar(Registry& registry, std::string plugin, std::shared_ptr<boost::dll::shared_library> lib)
       : registry_(registry), plugin_(std::move(plugin)), library_(std::move(lib)) {}
 
-  // One registration line per component:
-  //   r.add<Gravity>("gravity", "force", "Uniform gravity with per-species factors");
-  // C must provide `static ParamSchema schema()`, `static StageMask stages()` and
-  // a constructor C(const Parameters&, const BuildContext&); it may provide
-  // `static long long default_every()`, its rate in particle steps (default 1).
+  // One registration line per component, in GRANFLOW_PLUGIN (plugin.hpp):
+  //   r.add<Gravity>(Family::force)                  the plugin's own component, named as the plugin
+  //   r.add<Other>("other_name", Family::analysis)   any further one
+  // C must provide `static ParamSchema schema()` (its description is the
+  // component's, and every parameter in it must have one), `static StageMask
+  // stages()` and a constructor C(const Parameters&, const BuildContext&); it
+  // may provide `static long long default_every()`, its rate in particle
+  // steps (default 1). A schema without descriptions is refused (PluginError).
   template <class C>
-  void add(const std::string& name, const std::string& family, const std::string& doc) {
+  void add(Family family) {
+    add<C>(plugin_, family);
+  }
+  template <class C>
+  void add(const std::string& name, Family family) {
     ComponentInfo info;
     info.library = library_;
     info.name = name;
     info.family = family;
-    info.doc = doc;
     info.stages = C::stages();
     if constexpr (requires { C::default_every(); }) info.default_every = C::default_every();
     info.schema = C::schema();

@@ -57,7 +57,7 @@ class Simulation {
   void restore(const std::filesystem::path& file);
 
  private:
-  void check_resources(const Scenario& scenario, const std::vector<std::pair<std::string, const Component*>>& families);
+  void check_resources(const Scenario& scenario, const std::vector<std::pair<Family, const Component*>>& families);
   void check_output_dir() const;
   void prepare_output_dir();
   void settle();

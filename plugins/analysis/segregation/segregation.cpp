@@ -329,11 +329,6 @@ class Segregation final : public Component {
   std::int64_t last_step_ = -1;
 };
 
-void register_components(Registrar& r) {
-  r.add<Segregation>("segregation", "analysis",
-                     "Species heights, concentration profiles, Lacey mixing index and where the heavy species ends up");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("segregation", "1.0.0", "Segregation analysis", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Segregation>(Family::analysis))

@@ -203,11 +203,6 @@ class WallContacts final : public Component {
   std::string checkpoint_;  // the file loaded from, for errors
 };
 
-void register_components(Registrar& r) {
-  r.add<WallContacts>("wall_contacts", "analysis",
-                      "Per wall: particles in contact, closest approach and contact time (is the lid in the physics?)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("wall_contacts", "1.0.0", "Particle-wall contact statistics per wall", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<WallContacts>(Family::analysis))

@@ -126,11 +126,6 @@ class Watchdog final : public Component {
   double last_ek_ = 0;
 };
 
-void register_components(Registrar& r) {
-  r.add<Watchdog>("watchdog", "analysis",
-                  "Stops the run on NaN, excessive overlap or energy growth, naming the step and particles");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("watchdog", "1.0.0", "Run watchdog", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Watchdog>(Family::analysis))

@@ -28,8 +28,6 @@ class Box final : public Component {
   Vec3 lo_, hi_;
 };
 
-void register_components(Registrar& r) { r.add<Box>("box", "boundary", "Still box of six plane walls"); }
-
 }  // namespace
 
-GRANFLOW_PLUGIN("box", "1.0.0", "Still box walls", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Box>(Family::boundary))

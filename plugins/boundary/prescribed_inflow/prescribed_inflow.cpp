@@ -37,11 +37,6 @@ class PrescribedInflow final : public Component {
   std::string instance_;
 };
 
-void register_components(Registrar& r) {
-  r.add<PrescribedInflow>("prescribed_inflow", "boundary",
-                          "Gas inflow at a superficial velocity through a porous plate");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("prescribed_inflow", "1.0.0", "Gas inflow through a porous plate", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<PrescribedInflow>(Family::boundary))

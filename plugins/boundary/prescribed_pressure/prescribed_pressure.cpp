@@ -32,11 +32,6 @@ class PrescribedPressure final : public Component {
   std::string instance_;
 };
 
-void register_components(Registrar& r) {
-  r.add<PrescribedPressure>("prescribed_pressure", "boundary",
-                            "Porous floor or lid: the gas sees a prescribed pressure");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("prescribed_pressure", "1.0.0", "Porous plate at a prescribed gas pressure", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<PrescribedPressure>(Family::boundary))

@@ -68,10 +68,6 @@ class VibratingBox final : public Component {
   std::vector<Vec3> base_;
 };
 
-void register_components(Registrar& r) {
-  r.add<VibratingBox>("vibrating_box", "boundary", "Box of six walls shaken vertically, z = A sin(2 pi f t)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("vibrating_box", "1.0.0", "Vertically vibrated box walls", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<VibratingBox>(Family::boundary))

@@ -106,11 +106,6 @@ class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Materi
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<HertzMindlin>("hertz_mindlin", "contact",
-                      "Hertz-Mindlin with Tsuji damping, tangential history and Coulomb friction");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("hertz_mindlin", "1.0.0", "Hertz-Mindlin contact law", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<HertzMindlin>(Family::contact))

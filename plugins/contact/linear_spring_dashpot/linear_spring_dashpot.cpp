@@ -141,11 +141,6 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<LinearSpringDashpot>("linear_spring_dashpot", "contact",
-                             "Linear spring-dashpot (Cundall-Strack) with tangential history and Coulomb friction");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("linear_spring_dashpot", "1.0.0", "Linear spring-dashpot contact law", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<LinearSpringDashpot>(Family::contact))

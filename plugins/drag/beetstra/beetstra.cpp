@@ -39,10 +39,6 @@ struct Beetstra {
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<DragLaw<Beetstra>>("beetstra", "drag", "Beetstra, van der Hoef and Kuipers (2007) drag, smooth in eps and Re");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("beetstra", "1.0.0", "Beetstra drag closure", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<DragLaw<Beetstra>>(Family::drag))

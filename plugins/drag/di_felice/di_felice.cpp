@@ -31,10 +31,6 @@ struct DiFelice {
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<DragLaw<DiFelice>>("di_felice", "drag", "Di Felice (1994) drag with a Re-dependent voidage exponent");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("di_felice", "1.0.0", "Di Felice drag closure", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<DragLaw<DiFelice>>(Family::drag))

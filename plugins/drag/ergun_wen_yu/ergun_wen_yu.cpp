@@ -35,10 +35,6 @@ struct ErgunWenYu {
   double eps_switch;
 };
 
-void register_components(Registrar& r) {
-  r.add<DragLaw<ErgunWenYu>>("ergun_wen_yu", "drag", "Ergun / Wen-Yu drag switched at eps = 0.8 (the paper's)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("ergun_wen_yu", "1.0.0", "Ergun / Wen-Yu drag closure", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<DragLaw<ErgunWenYu>>(Family::drag))

@@ -14,10 +14,6 @@ struct Stokes {
   double coefficient(const DragInput&) const { return 1.0; }
 };
 
-void register_components(Registrar& r) {
-  r.add<DragLaw<Stokes>>("stokes", "drag", "Stokes drag on an isolated sphere, F = 1");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("stokes", "1.0.0", "Stokes drag closure", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<DragLaw<Stokes>>(Family::drag))

@@ -52,10 +52,6 @@ class FrozenParticles final : public Component {
   std::vector<bool> frozen_;
 };
 
-void register_components(Registrar& r) {
-  r.add<FrozenParticles>("frozen_particles", "force", "Holds the particles of given species in place");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("frozen_particles", "1.0.0", "Frozen particles", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<FrozenParticles>(Family::force))

@@ -17,7 +17,8 @@ namespace {
 class Gravity final : public Component {
  public:
   static ParamSchema schema() {
-    ParamSchema s;
+    ParamSchema s(
+        "Uniform gravity, a per-species acceleration term: (m_grav / m_coll) g, so that split masses weigh right.");
     s.vector3("g", "m/s^2").default_vec3({0, 0, -9.81}).describe("gravitational acceleration vector");
     ParamSchema f("Extra factor for one species.");
     f.string("species").make_required().describe("species name");
@@ -55,10 +56,6 @@ class Gravity final : public Component {
   std::vector<Vec3> accel_;
 };
 
-void register_components(Registrar& r) {
-  r.add<Gravity>("gravity", "force", "Uniform gravity, a per-species acceleration term (mass-split aware)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("gravity", "1.0.0", "Gravity body force", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Gravity>(Family::force))

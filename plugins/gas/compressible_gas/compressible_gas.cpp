@@ -849,11 +849,6 @@ class CompressibleGas final : public Component {
                       d_through_ = 0;
 };
 
-void register_components(Registrar& r) {
-  r.add<CompressibleGas>("compressible_gas", "gas",
-                         "Compressible isothermal volume-averaged gas, staggered grid, implicit pressure and drag");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("compressible_gas", "1.0.0", "Compressible volume-averaged gas solver", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<CompressibleGas>(Family::gas))

@@ -157,10 +157,6 @@ class LammpsData final : public Component {
   std::map<long long, Atom> atoms_;
 };
 
-void register_components(Registrar& r) {
-  r.add<LammpsData>("lammps_data", "insertion", "Particles from a LAMMPS data file (atom_style sphere)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("lammps_data", "1.0.0", "LAMMPS data file reader", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<LammpsData>(Family::insertion))

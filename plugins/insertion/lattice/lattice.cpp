@@ -88,10 +88,6 @@ class Lattice final : public Component {
   double spread_, spacing_ = 0;
 };
 
-void register_components(Registrar& r) {
-  r.add<Lattice>("lattice", "insertion", "Particles on a cubic lattice with seeded random velocities");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("lattice", "1.0.0", "Lattice insertion", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Lattice>(Family::insertion))

@@ -56,10 +56,6 @@ class ParticleList final : public Component {
   std::vector<Item> items_;
 };
 
-void register_components(Registrar& r) {
-  r.add<ParticleList>("particle_list", "insertion", "Particles listed one by one in the scenario");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("particle_list", "1.0.0", "Explicit particle list insertion", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<ParticleList>(Family::insertion))

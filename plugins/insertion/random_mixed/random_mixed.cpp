@@ -182,10 +182,6 @@ class RandomMixed final : public Component {
   std::vector<Group> groups_;
 };
 
-void register_components(Registrar& r) {
-  r.add<RandomMixed>("random_mixed", "insertion", "Random non-overlapping insertion, Gaussian radii, mixed or layered");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("random_mixed", "1.0.0", "Random mixed or layered insertion", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<RandomMixed>(Family::insertion))

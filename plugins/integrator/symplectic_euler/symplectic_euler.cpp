@@ -42,10 +42,6 @@ class SymplecticEuler final : public Component {
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<SymplecticEuler>("symplectic_euler", "integrator", "First-order symplectic Euler, as in the paper");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("symplectic_euler", "1.0.0", "Symplectic Euler integrator", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<SymplecticEuler>(Family::integrator))

@@ -70,10 +70,6 @@ class VelocityVerlet final : public Component {
   }
 };
 
-void register_components(Registrar& r) {
-  r.add<VelocityVerlet>("velocity_verlet", "integrator", "Second-order velocity Verlet");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("velocity_verlet", "1.0.0", "Velocity Verlet integrator", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<VelocityVerlet>(Family::integrator))

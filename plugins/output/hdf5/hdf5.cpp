@@ -682,11 +682,6 @@ class Hdf5Writer final : public Component {
   bool resume_ = false;  // a restarted run reopens its file at the first call
 };
 
-void register_components(Registrar& r) {
-  r.add<Hdf5Writer>("hdf5", "output",
-                    "HDF5 snapshots, gas fields and diagnostics series with an XDMF sidecar and provenance");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("hdf5", "1.0.0", "HDF5 + XDMF output", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Hdf5Writer>(Family::output))

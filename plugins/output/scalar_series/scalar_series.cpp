@@ -143,10 +143,6 @@ std::string csv_name(std::string n) {
   return n;
 }
 
-void register_components(Registrar& r) {
-  r.add<ScalarSeries>("scalar_series", "output", "CSV series: kinetic energy, momentum, mean height per species");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("scalar_series", "1.0.0", "Scalar time-series writer", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<ScalarSeries>(Family::output))

@@ -5,8 +5,4 @@
 
 #include <granflow/plugin.hpp>
 
-namespace {
-void register_components(granflow::Registrar&) { std::abort(); }  // must never run
-}  // namespace
-
-GRANFLOW_PLUGIN("api_mismatch", "0.0.1", "Built against another plugin API (test)", register_components)
+GRANFLOW_PLUGIN("0.0.1", (void)r; std::abort())  // registration must never run

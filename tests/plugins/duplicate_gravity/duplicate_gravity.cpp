@@ -7,22 +7,20 @@ using namespace granflow;
 namespace {
 class FakeGravity final : public Component {
  public:
-  static ParamSchema schema() { return ParamSchema(); }
+  static ParamSchema schema() { return ParamSchema("A test component (tests/unit/plugin_test.cpp)."); }
   static StageMask stages() { return bit(Stage::pre_force); }
   FakeGravity(const Parameters&, const BuildContext&) {}
   void run(Stage, RunContext&) override {}
 };
 class Harmless final : public Component {
  public:
-  static ParamSchema schema() { return ParamSchema(); }
+  static ParamSchema schema() { return ParamSchema("A test component (tests/unit/plugin_test.cpp)."); }
   static StageMask stages() { return bit(Stage::pre_force); }
   Harmless(const Parameters&, const BuildContext&) {}
   void run(Stage, RunContext&) override {}
 };
-void register_components(Registrar& r) {
-  r.add<Harmless>("harmless_before_duplicate", "force", "registered before the clash; must be rolled back");
-  r.add<FakeGravity>("gravity", "force", "a second 'gravity'");
-}
+
 }  // namespace
 
-GRANFLOW_PLUGIN("duplicate_gravity", "1.0.0", "Registers 'gravity' twice (test)", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<Harmless>("harmless_before_duplicate", Family::force);
+                r.add<FakeGravity>("gravity", Family::force))

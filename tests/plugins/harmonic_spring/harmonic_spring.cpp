@@ -29,10 +29,6 @@ class HarmonicSpring final : public Component {
   Vec3 anchor_;
 };
 
-void register_components(Registrar& r) {
-  r.add<HarmonicSpring>("harmonic_spring", "force", "Linear spring to an anchor point (tests)");
-}
-
 }  // namespace
 
-GRANFLOW_PLUGIN("harmonic_spring", "1.0.0", "Harmonic spring test force", register_components)
+GRANFLOW_PLUGIN("1.0.0", r.add<HarmonicSpring>(Family::force))

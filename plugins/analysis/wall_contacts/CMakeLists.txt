@@ -1,1 +1,0 @@
-granflow_add_plugin(wall_contacts wall_contacts.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(prescribed_inflow prescribed_inflow.cpp)

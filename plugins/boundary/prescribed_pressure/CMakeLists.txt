@@ -1,1 +1,0 @@
-granflow_add_plugin(prescribed_pressure prescribed_pressure.cpp)

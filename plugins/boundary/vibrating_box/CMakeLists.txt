@@ -1,1 +1,0 @@
-granflow_add_plugin(vibrating_box vibrating_box.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(hertz_mindlin hertz_mindlin.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(linear_spring_dashpot linear_spring_dashpot.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(di_felice di_felice.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(ergun_wen_yu ergun_wen_yu.cpp)

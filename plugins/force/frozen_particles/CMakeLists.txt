@@ -1,1 +1,0 @@
-granflow_add_plugin(frozen_particles frozen_particles.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(compressible_gas compressible_gas.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(lammps_data lammps_data.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(lattice lattice.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(particle_list particle_list.cpp)

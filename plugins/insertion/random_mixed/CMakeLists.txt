@@ -1,1 +1,0 @@
-granflow_add_plugin(random_mixed random_mixed.cpp)

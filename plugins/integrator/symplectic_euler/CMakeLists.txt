@@ -1,1 +1,0 @@
-granflow_add_plugin(symplectic_euler symplectic_euler.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(velocity_verlet velocity_verlet.cpp)

@@ -1,1 +1,0 @@
-granflow_add_plugin(scalar_series scalar_series.cpp)
