@@ -18,18 +18,14 @@ option(GRANFLOW_LONG_TESTS "Include the long physics tests" ON)
 option(GRANFLOW_NATIVE "Optimise for the CPU of the build machine (-march=native)" ON)
 option(GRANFLOW_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 
-# The contact loops compute batches of contacts in SIMD: sqrt must not set
-# errno and floating-point operations may be speculated (both needed to
-# vectorise a loop with selects; nothing here reads errno or traps on FP
-# exceptions), and `#pragma omp simd` is honoured without the OpenMP runtime.
-add_compile_options(-fno-math-errno -fno-trapping-math -fopenmp-simd)
+# Every target of this build (core, app, plugins, tests) compiles with the
+# flags of cmake/GranflowFlags.cmake: the SIMD flags the contact loops need and
+# the warning set (with -Werror under GRANFLOW_WERROR).
+include(cmake/GranflowFlags.cmake)
+add_compile_options(${GRANFLOW_SIMD_FLAGS} ${GRANFLOW_WARNING_FLAGS})
 if(GRANFLOW_NATIVE)
   add_compile_options(-march=native)
 endif()
-# Every target of this build (core, app, plugins, tests) compiles with the
-# warning set of cmake/GranflowWarnings.cmake (and -Werror under GRANFLOW_WERROR).
-include(cmake/GranflowWarnings.cmake)
-add_compile_options(${GRANFLOW_WARNING_FLAGS})
 
 # One layout for the build tree and the install tree: executables in bin/, the
 # core library in lib/, plugins in lib/granflow/plugins. The loader finds the
@@ -84,5 +80,5 @@ configure_package_config_file(cmake/granflowConfig.cmake.in
   ${CMAKE_BINARY_DIR}/granflowConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/granflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/granflowConfig.cmake ${CMAKE_BINARY_DIR}/granflowConfigVersion.cmake
-              cmake/GranflowPlugin.cmake cmake/GranflowWarnings.cmake
+              cmake/GranflowPlugin.cmake cmake/GranflowFlags.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)

@@ -8,7 +8,7 @@
 #
 # Options: OUTPUT_DIRECTORY <dir> to put the module elsewhere (tests use it),
 #          NO_INSTALL to keep it out of `cmake --install`.
-include(${CMAKE_CURRENT_LIST_DIR}/GranflowWarnings.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/GranflowFlags.cmake)
 
 function(granflow_add_plugin name)
   cmake_parse_arguments(GFP "NO_INSTALL" "OUTPUT_DIRECTORY" "" ${ARGN})
@@ -26,10 +26,9 @@ function(granflow_add_plugin name)
   if(NOT GRANFLOW_FUZZ)
     target_link_options(${target} PRIVATE -Wl,--no-undefined)
   endif()
-  # The core's contact loop (a header) vectorises with these (see CMakeLists.txt).
-  target_compile_options(${target} PRIVATE -fno-math-errno -fno-trapping-math -fopenmp-simd)
-  # granflow's warning set (cmake/GranflowWarnings.cmake), out of tree too.
-  target_compile_options(${target} PRIVATE ${GRANFLOW_WARNING_FLAGS})
+  # granflow's flags (cmake/GranflowFlags.cmake: the SIMD flags the core's
+  # contact loop header needs, the warning set), out of tree too.
+  target_compile_options(${target} PRIVATE ${GRANFLOW_SIMD_FLAGS} ${GRANFLOW_WARNING_FLAGS})
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME granflow_${name}
                         CXX_VISIBILITY_PRESET hidden)
   if(GFP_OUTPUT_DIRECTORY)

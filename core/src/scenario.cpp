@@ -133,24 +133,31 @@ const ParamSchema& simulation_schema() {
     p.number("time_step", "s").make_required().above(0).describe("particle time step (the base step of the scheduler)");
     p.number("end_time", "s").make_required().at_least(0).describe("simulated time at which the run stops");
     p.number("start_time", "s").default_number(0).at_least(0).describe("simulated time at the start");
-    p.integer("seed").default_integer(1).at_least(0).at_most(9.0e15).describe(
-        "seed of the run's random generator (recorded in outputs)");
+    p.integer("seed")
+        .default_integer(static_cast<long long>(run_defaults::kSeed))
+        .at_least(0)
+        .at_most(9.0e15)
+        .describe("seed of the run's random generator (recorded in outputs)");
     p.string("output").default_string("").describe(
         "output folder (default: runs/<scenario name>), relative to the working directory");
     p.boolean("overwrite").default_bool(false).describe("allow writing into an output folder that already holds a run");
     p.number("step_fraction")
-        .default_number(0.25)
+        .default_number(run_defaults::kStepFraction)
         .above(0)
         .at_most(1)
         .describe(
             "time-step guard: time_step may be at most this fraction of the shortest contact time of the lightest "
             "pair");
     p.boolean("allow_large_time_step")
-        .default_bool(false)
+        .default_bool(run_defaults::kAllowLargeTimeStep)
         .describe("run even when the time-step guard refuses (prints a warning)");
-    p.integer("threads").default_integer(1).at_least(0).at_most(1024).describe(
-        "threads for the particle loops (0: all cores); results are identical run to run for a given count, "
-        "and differ in the last digits between counts (the order of summation)");
+    p.integer("threads")
+        .default_integer(run_defaults::kThreads)
+        .at_least(0)
+        .at_most(1024)
+        .describe(
+            "threads for the particle loops (0: all cores); results are identical run to run for a given count, "
+            "and differ in the last digits between counts (the order of summation)");
     ParamSchema settle(
         "Settle the inserted particles to a resting bed before the run: the scene runs with its "
         "boundaries held still at their start position (no output) until every particle is slower "
@@ -163,11 +170,11 @@ const ParamSchema& simulation_schema() {
             "settling time allowed (0: no settling); a bed still moving after it is a run error that gives the speed "
             "reached");
     settle.number("speed", "m/s")
-        .default_number(1e-3)
+        .default_number(run_defaults::kSettleSpeed)
         .above(0)
         .describe("at rest when every particle is slower than this");
     settle.number("check_interval", "s")
-        .default_number(5e-3)
+        .default_number(run_defaults::kSettleCheckInterval)
         .above(0)
         .describe(
             "simulated time between checks of the speed; the first check comes after one interval, so that particles "
@@ -187,12 +194,17 @@ const ParamSchema& simulation_schema() {
         .above(0)
         .describe(
             "a checkpoint whenever this much wall-clock time has passed since the last one (with or without `every`)");
-    cp.integer("keep").default_integer(2).at_least(1).at_most(1000).describe(
-        "how many of the latest checkpoints to keep; older ones are removed once a newer one is on disk");
-    cp.boolean("at_end").default_bool(true).describe("also write one at the end of the run, before `finish`");
+    cp.integer("keep")
+        .default_integer(run_defaults::kCheckpointKeep)
+        .at_least(1)
+        .at_most(1000)
+        .describe("how many of the latest checkpoints to keep; older ones are removed once a newer one is on disk");
+    cp.boolean("at_end")
+        .default_bool(run_defaults::kCheckpointAtEnd)
+        .describe("also write one at the end of the run, before `finish`");
     p.block("checkpoint", cp).describe("checkpoints for restarts (default: none)");
     p.boolean("sort_particles")
-        .default_bool(true)
+        .default_bool(run_defaults::kSortParticles)
         .describe("reorder particles by cell at each neighbour rebuild, for speed; array order changes, ids do not");
     return p;
   }();

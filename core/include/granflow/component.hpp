@@ -18,27 +18,41 @@
 
 namespace granflow {
 
+// The defaults of the scene's `simulation:` section, declared once: its
+// schema (simulation_schema(), scenario.cpp) and RunSettings both use them.
+namespace run_defaults {
+inline constexpr double kStepFraction = 0.25;
+inline constexpr bool kAllowLargeTimeStep = false;
+inline constexpr bool kSortParticles = true;
+inline constexpr int kThreads = 1;
+inline constexpr std::uint64_t kSeed = 1;
+inline constexpr double kSettleSpeed = 1e-3;          // [m/s]
+inline constexpr double kSettleCheckInterval = 5e-3;  // [s]
+inline constexpr int kCheckpointKeep = 2;
+inline constexpr bool kCheckpointAtEnd = true;
+}  // namespace run_defaults
+
 struct RunSettings {
   double time_step = 0;
   // The guard refuses time_step > step_fraction * (shortest contact time);
   // allow_large_time_step turns the refusal into a warning.
-  double step_fraction = 0.25;
-  bool allow_large_time_step = false;
+  double step_fraction = run_defaults::kStepFraction;
+  bool allow_large_time_step = run_defaults::kAllowLargeTimeStep;
   // Reorder particles by cell at each neighbour rebuild (memory locality).
   // Array positions then change; a particle keeps its id.
-  bool sort_particles = true;
+  bool sort_particles = run_defaults::kSortParticles;
   // Threads for the particle loops (granflow/parallel.hpp); 0 in a scene
   // means all cores and is resolved to the count before components are built.
-  int threads = 1;
+  int threads = run_defaults::kThreads;
   // Settling before the run (simulation: settle): the scene runs with its
   // boundaries held still at their start position until the fastest particle
   // is slower than `speed`, then every particle is put at rest and the run
   // starts at start_time. Refused (a run error) if that takes over max_time.
   struct Settle {
     bool enabled = false;
-    double max_time = 0;             // [s] of settling at most
-    double speed = 1e-3;             // [m/s] the bed is at rest when every particle is slower
-    std::int64_t check_every = 100;  // steps between checks (from check_interval)
+    double max_time = 0;                        // [s] of settling at most
+    double speed = run_defaults::kSettleSpeed;  // [m/s] the bed is at rest when every particle is slower
+    std::int64_t check_every = 1;               // steps between checks (from check_interval and the time step)
   } settle;
   // Checkpoints (simulation: checkpoint): every `every` steps and/or every
   // `wall_interval` seconds of wall-clock time, and one at the end; the last
@@ -46,14 +60,14 @@ struct RunSettings {
   struct Checkpoint {
     std::int64_t every = 0;    // steps between checkpoints (0: none by steps)
     double wall_interval = 0;  // [s] of wall-clock time between checkpoints (0: none by wall time)
-    int keep = 2;
-    bool at_end = true;
+    int keep = run_defaults::kCheckpointKeep;
+    bool at_end = run_defaults::kCheckpointAtEnd;
     bool enabled() const { return every > 0 || wall_interval > 0; }
   } checkpoint;
   double start_time = 0;
   double end_time = 0;
   std::int64_t steps = 0;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = run_defaults::kSeed;
   std::filesystem::path output_dir;
   // The gate for every file a run writes (granflow/output_folder.hpp): a
   // writer asks output_file(name) for its path instead of joining output_dir.
