@@ -292,6 +292,12 @@ class RawBytes {
 };
 
 class RawChecks {
+  // A group's name heap, as far as its names are concerned.
+  struct Heap {
+    std::uint64_t last_nul = UINT64_MAX;  // offset of its data's last NUL (none: UINT64_MAX)
+    bool names(std::uint64_t offset) const { return last_nul != UINT64_MAX && offset <= last_nul; }
+  };
+
  public:
   explicit RawChecks(RawBytes& raw) : raw_(raw) {}
   std::uint64_t file_bytes() const { return raw_.size(); }
@@ -347,8 +353,10 @@ class RawChecks {
   std::string group_problem(std::uint64_t addr) {
     std::uint64_t data = 0, size = 0, tree = 0, heap = 0, nodes = 0;
     if (!find_message(addr, 0x11, nullptr, data, size)) return {};  // (not a group of the old kind: HDF5 refuses it)
-    if (size < 2 * addr_ || !raw_.uint(data + addr_, addr_, heap) || !heap_ok(heap)) return "has a damaged name heap";
-    if (!raw_.uint(data, addr_, tree) || !tree_ok(tree, 0, nodes)) return "has a damaged member list (B-tree)";
+    Heap names;
+    if (size < 2 * addr_ || !raw_.uint(data + addr_, addr_, heap) || !heap_ok(heap, &names))
+      return "has a damaged name heap";
+    if (!raw_.uint(data, addr_, tree) || !tree_ok(tree, 0, nodes, names)) return "has a damaged member list (B-tree)";
     return {};
   }
 
@@ -404,16 +412,23 @@ class RawChecks {
   // ("SNOD", version 1, 1 byte, entry count, entries of a name offset, an
   // object header address, 24 bytes): HDF5 follows each child without
   // checking it against the file, and a child that points back up forever.
-  bool tree_ok(std::uint64_t addr, int depth, std::uint64_t& nodes) {
+  // The keys and the entries name their links by an offset into the
+  // group's name heap, which HDF5 copies (strdup) or compares (strcmp) up
+  // to a NUL without a bound: each must start a NUL-terminated name there.
+  bool tree_ok(std::uint64_t addr, int depth, std::uint64_t& nodes, const Heap& names) {
     std::uint64_t at = 0, type = 0, level = 0, used = 0;
     if (depth > 16 || ++nodes > 65536 || !absolute(addr, at) || !raw_.tag(at, "TREE") || !raw_.uint(at + 4, 1, type) ||
         type != 0 || !raw_.uint(at + 5, 1, level) || !raw_.uint(at + 6, 2, used) || used > 2 * internal_k_)
       return false;
+    for (std::uint64_t k = 0; k <= used; ++k) {  // (one key more than children)
+      std::uint64_t key = 0;
+      if (!raw_.uint(at + 8 + 2 * addr_ + k * (len_ + addr_), len_, key) || !names.names(key)) return false;
+    }
     for (std::uint64_t k = 0; k < used; ++k) {
       std::uint64_t child = 0, child_at = 0, version = 0, count = 0;
       if (!raw_.uint(at + 8 + 2 * addr_ + len_ + k * (len_ + addr_), addr_, child)) return false;
       if (level > 0) {
-        if (!tree_ok(child, depth + 1, nodes)) return false;
+        if (!tree_ok(child, depth + 1, nodes, names)) return false;
         continue;
       }
       if (!absolute(child, child_at) || !raw_.tag(child_at, "SNOD") || !raw_.uint(child_at + 4, 1, version) ||
@@ -421,8 +436,10 @@ class RawChecks {
         return false;
       const std::uint64_t entry = 2 * addr_ + 24;
       for (std::uint64_t e = 0; e < count; ++e) {
-        std::uint64_t header = 0, header_at = 0;
-        if (!raw_.uint(child_at + 8 + e * entry + addr_, addr_, header) || !absolute(header, header_at)) return false;
+        std::uint64_t name = 0, header = 0, header_at = 0;
+        if (!raw_.uint(child_at + 8 + e * entry, addr_, name) || !names.names(name) ||
+            !raw_.uint(child_at + 8 + e * entry + addr_, addr_, header) || !absolute(header, header_at))
+          return false;
       }
     }
     return true;
@@ -435,8 +452,10 @@ class RawChecks {
   }
   // A local heap: "HEAP", version 0, 3 bytes, its data's size, the free
   // list's offset, its data's address: the data within the file, and a free
-  // list that ends (HDF5 follows a cycle in it forever, allocating).
-  bool heap_ok(std::uint64_t addr) {
+  // list that ends (HDF5 follows a cycle in it forever, allocating). In
+  // `heap`, where the last NUL of its data is: a name at any offset up to it
+  // ends inside the heap.
+  bool heap_ok(std::uint64_t addr, Heap* heap = nullptr) {
     std::uint64_t at = 0, version = 0, size = 0, next = 0, data = 0, data_at = 0;
     if (!absolute(addr, at) || !raw_.tag(at, "HEAP") || !raw_.uint(at + 4, 1, version) || version != 0 ||
         !raw_.uint(at + 8, len_, size) || !raw_.uint(at + 8 + len_, len_, next) ||
@@ -449,6 +468,14 @@ class RawChecks {
           !raw_.uint(data_at + next + len_, len_, bytes) || after == 0 || bytes > size - next)
         return false;
       next = after;
+    }
+    if (heap) {
+      heap->last_nul = UINT64_MAX;
+      for (std::uint64_t i = size, byte = 1; i-- > 0;)
+        if (raw_.uint(data_at + i, 1, byte) && byte == 0) {
+          heap->last_nul = i;
+          break;
+        }
     }
     return true;
   }

@@ -518,3 +518,26 @@ TEST(RestartRefuses, CheckpointValuesTheStepsCannotTake) {
   });
   EXPECT_NE(e.find("particle 0's position, velocities, force or torque are not finite"), std::string::npos) << e;
 }
+
+// The inputs with which the byte-level fuzzer made libhdf5 itself misbehave
+// (docs/fuzzing.md): each is refused as damaged, naming the file, before
+// libhdf5 reaches the bytes that broke it. Under tools/sanitize.sh this is
+// where a heap overflow inside libhdf5 (its strdup of a link name with no
+// NUL in the group's name heap) would show again.
+TEST(CheckpointReader, TheInputsThatBrokeLibhdf5AreRefusedAsDamaged) {
+  const fs::path dir = fs::path(GRANFLOW_SOURCE_DIR) / "tests/fuzz/known-libhdf5";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".h5") continue;
+    ++files;
+    const std::string bytes = bytes_of(entry.path());
+    const std::string name = entry.path().filename().string();
+    try {
+      read_checkpoint_image(bytes.data(), bytes.size(), name);
+      ADD_FAILURE() << name << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name + ": "), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(files, 2);
+}
