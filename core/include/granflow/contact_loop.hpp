@@ -124,14 +124,15 @@ struct ContactScratch {
   // One batch of touching pairs in structure-of-arrays form: gathered, then
   // computed in a loop without gathers or branches (SIMD), then scattered.
   struct alignas(64) Batch {
-    double dx[kBatch], dy[kBatch], dz[kBatch];  // x_i - x_j
-    double vx[kBatch], vy[kBatch], vz[kBatch];  // v_i - v_j
-    double wx[kBatch], wy[kBatch], wz[kBatch];  // r_i w_i + r_j w_j
-    double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];
-    double h0[kBatch], h1[kBatch], h2[kBatch];  // tangential spring, updated in place
-    double fx[kBatch], fy[kBatch], fz[kBatch];  // force on i
-    double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
-    int coef[kBatch];                           // index into the law's coefficient table
+    double dx[kBatch], dy[kBatch], dz[kBatch];              // x_i - x_j
+    double vx[kBatch], vy[kBatch], vz[kBatch];              // v_i - v_j
+    double wx[kBatch], wy[kBatch], wz[kBatch];              // r_i w_i + r_j w_j
+    double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];  // radii and collisional masses of i and j
+    double wall_overlap[kBatch];                            // walls: r_i - (x_i - p) . n
+    double h0[kBatch], h1[kBatch], h2[kBatch];              // tangential spring, updated in place
+    double fx[kBatch], fy[kBatch], fz[kBatch];              // force on i
+    double tx[kBatch], ty[kBatch], tz[kBatch];              // n x F_t
+    int coef[kBatch];                                       // index into the law's coefficient table
   };
   struct alignas(64) Block {
     std::vector<std::uint32_t> inner;  // the touching pairs
@@ -152,7 +153,7 @@ struct ContactScratch {
 // coefficients (Law::coefficients(coef, kinematics), inlined), the tangential
 // spring, and the force and n x F_t of each contact. For particle pairs
 // (dx, dy, dz) is x_i - x_j; for walls (kWall) it is the wall's unit normal,
-// rj holds the overlap, the wall's mass is infinite and its radius zero.
+// wall_overlap holds the overlap, the wall's mass is infinite and its radius zero.
 template <class Law, bool kWall, class Coef>
 [[gnu::always_inline]] inline void contact_batch(ContactScratch::Batch& B, const Coef* coef, std::size_t count,
                                                  double dt) {
@@ -163,7 +164,7 @@ template <class Law, bool kWall, class Coef>
     ContactKinematics c;
     if constexpr (kWall) {
       nx = B.dx[q], ny = B.dy[q], nz = B.dz[q];
-      c.delta = B.rj[q];
+      c.delta = B.wall_overlap[q];
       c.m_eff = B.mi[q];
       c.r_eff = B.ri[q];
     } else {
@@ -223,7 +224,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
   scratch.blocks.resize(blocks.size());
   if (st.neighbors.size() == 0) return;
 
-  parallel_blocks(nb, st.neighbors.threads(), [&](int ib) {
+  parallel_blocks(nb, st.neighbors.blocks_wanted(), [&](int ib) {
     const auto& blk = blocks[static_cast<std::size_t>(ib)];
     auto& sc = scratch.blocks[static_cast<std::size_t>(ib)];
     const std::size_t count = blk.pair_end - blk.pair_begin;
@@ -343,7 +344,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
   double* hist = st.wall_history.data();
   const Wall* walls = st.walls.data();
   const auto* coef = table.wall_table();
-  const int threads = st.neighbors.threads(), nb = n >= 4096 ? threads : 1;
+  const int threads = st.neighbors.blocks_wanted(), nb = n >= 4096 ? threads : 1;
   scratch.wall_blocks.resize(static_cast<std::size_t>(nb));
   auto history = [&](std::size_t i, std::size_t k) { return hist + (i * nw + k) * 3; };
 
@@ -393,7 +394,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
         B.dx[q] = wall.normal.x(), B.dy[q] = wall.normal.y(), B.dz[q] = wall.normal.z();
         B.vx[q] = vr.x(), B.vy[q] = vr.y(), B.vz[q] = vr.z();
         B.wx[q] = ws.x(), B.wy[q] = ws.y(), B.wz[q] = ws.z();
-        B.ri[q] = r[i], B.rj[q] = r[i] - (x[i] - wall.point).dot(wall.normal), B.mi[q] = m[i];
+        B.ri[q] = r[i], B.wall_overlap[q] = r[i] - (x[i] - wall.point).dot(wall.normal), B.mi[q] = m[i];
         const double* h = history(i, k);
         B.h0[q] = h[0], B.h1[q] = h[1], B.h2[q] = h[2];
         B.coef[q] = static_cast<int>(k);

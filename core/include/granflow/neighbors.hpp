@@ -40,7 +40,7 @@ class NeighborList {
   double skin() const { return skin_; }
   // The number of blocks (= threads) the list is cut into at each build.
   void set_blocks(int blocks) { blocks_wanted_ = blocks < 1 ? 1 : blocks; }
-  int threads() const { return blocks_wanted_; }
+  int blocks_wanted() const { return blocks_wanted_; }
 
   // True when some particle has moved more than skin/2 since the last build
   // (or the particle count changed, or there has been no build).

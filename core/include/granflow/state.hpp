@@ -183,7 +183,6 @@ struct State {
   // setup (the gas feels it too); zero without one.
   Vec3 gravity = Vec3::Zero();
   std::int64_t next_id = 0;
-  std::vector<double> spare_wall_history_;  // reorder's buffer when there are no contact bits
   // Scalar time series published by analysis components for the writers.
   Diagnostics diagnostics;
 
@@ -195,6 +194,9 @@ struct State {
   // Appends one particle; masses from the species' densities and the radius.
   std::size_t add_particle(int species, double radius, const Vec3& position, const Vec3& velocity = Vec3::Zero(),
                            const Vec3& angular_velocity = Vec3::Zero());
+
+ private:
+  std::vector<double> spare_wall_history_;  // reorder's scratch when there are no contact bits (kept: no allocation)
 };
 
 // The arrays an integrator pass reads and writes, fetched once per call:
