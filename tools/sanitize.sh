@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the unit and verification tests with AddressSanitizer and
+# Builds the unit, verification and golden tests with AddressSanitizer and
 # UndefinedBehaviorSanitizer in ./build-asan and runs them; any sanitizer
 # report fails (halt_on_error). Left out of this build: the install test, and
 # the settling test (8e7 particle-steps: 170 s under ASan, 8 s without; the
@@ -17,4 +17,4 @@ cmake --build "$build" -j"${GRANFLOW_JOBS:-$(nproc)}"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 cd "$build"
-ctest --output-on-failure -j"${GRANFLOW_JOBS:-$(nproc)}" -L "unit|verification" -E "^Settling\." --timeout 600
+ctest --output-on-failure -j"${GRANFLOW_JOBS:-$(nproc)}" -L "unit|verification|golden" -E "^Settling\." --timeout 600
