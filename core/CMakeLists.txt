@@ -1,5 +1,5 @@
 add_library(granflow_core SHARED
-  src/errors.cpp src/units.cpp src/yaml_tree.cpp src/parameters.cpp src/state.cpp src/stages.cpp
+  src/errors.cpp src/units.cpp src/yaml_tree.cpp src/parameters.cpp src/state.cpp src/particles.cpp src/contact_history.cpp src/grid_fields.cpp src/stages.cpp
   src/registry.cpp src/plugin_loader.cpp src/scenario.cpp src/scheduler.cpp src/simulation.cpp
   src/version.cpp src/neighbors.cpp src/parallel.cpp src/diagnostics.cpp src/provenance.cpp
   src/progress.cpp src/checkpoint.cpp src/simulation_checkpoint.cpp src/gas_coupling.cpp
