@@ -41,6 +41,9 @@ if(GRANFLOW_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 file(GLOB verification_sources CONFIGURE_DEPENDS verification/*.cpp)
+# A plugin's own tests live in its folder: plugins/<family>/<name>/tests/*.cpp.
+file(GLOB plugin_test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/plugins/*/*/tests/*.cpp)
+list(APPEND verification_sources ${plugin_test_sources})
 add_executable(granflow_verification_tests ${verification_sources})
 target_link_libraries(granflow_verification_tests PRIVATE granflow_core GTest::gtest_main)
 target_include_directories(granflow_verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -136,6 +136,7 @@ for f in "${own_files[@]}"; do
   case $f in
     core/*) check_file "$f" core core/ ;;
     apps/*/*) check_file "$f" app "$(cut -d/ -f1-2 <<<"$f")/" ;;
+    plugins/*/*/tests/*) ;;  # a plugin's own tests: test code (GoogleTest, tests/test_support.hpp), as tests/ is
     plugins/*/*/*) check_file "$f" plugin "$(cut -d/ -f1-3 <<<"$f")/" ;;
     tests/plugins/*/*) check_file "$f" plugin "$(cut -d/ -f1-3 <<<"$f")/" ;;
     examples/out_of_tree_plugin/*) check_file "$f" plugin examples/out_of_tree_plugin/ ;;
