@@ -44,9 +44,12 @@ class LawParameters {
     return schema_.number(std::move(name), std::move(unit));
   }
 
-  // The law's own parameters (a law adds what pairs and walls cannot
-  // override, such as the neighbour skin, then add_pair_and_wall_lists).
+  // The law's own parameters.
   const ParamSchema& schema() const { return schema_; }
+  // The component's schema: the law's parameters, the neighbour-list skin
+  // every law takes (request_neighbors), then the `pairs` and `walls` lists
+  // of overrides.
+  ParamSchema component_schema() const;
   // What a `pairs` or `walls` entry may set: every parameter declared here.
   ParamSchema overrides() const {
     std::vector<std::string> names;
@@ -80,6 +83,14 @@ inline void add_pair_and_wall_lists(ParamSchema& schema, const ParamSchema& over
   wall.set_doc("Parameters that differ for some walls; unset ones are the law's own.");
   wall.list("walls", ParamType::String).make_required().items(1).describe("wall names, e.g. [y_lo, y_hi]");
   schema.list_of_blocks("walls", wall).describe("per wall parameters (walls not listed use the law's own)");
+}
+
+template <class Input>
+ParamSchema LawParameters<Input>::component_schema() const {
+  ParamSchema s = schema_;
+  s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
+  add_pair_and_wall_lists(s, overrides());
+  return s;
 }
 
 template <class Input, class Coef>

@@ -66,12 +66,7 @@ MaterialInput read(const Parameters& p, const MaterialInput& base) { return para
 
 class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Material> {
  public:
-  static ParamSchema schema() {
-    ParamSchema s = parameters().schema();
-    s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
-    add_pair_and_wall_lists(s, parameters().overrides());
-    return s;
-  }
+  static ParamSchema schema() { return parameters().component_schema(); }
 
   HertzMindlin(const Parameters& p, const BuildContext& b) : ContactLaw(p, b.species, read, make_material) {}
 

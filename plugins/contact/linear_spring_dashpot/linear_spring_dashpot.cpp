@@ -94,12 +94,7 @@ LawInput read(const Parameters& p, const LawInput& base) {
 
 class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInput, Law> {
  public:
-  static ParamSchema schema() {
-    ParamSchema s = parameters().schema();
-    s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
-    add_pair_and_wall_lists(s, parameters().overrides());
-    return s;
-  }
+  static ParamSchema schema() { return parameters().component_schema(); }
 
   LinearSpringDashpot(const Parameters& p, const BuildContext& b) : ContactLaw(p, b.species, read, make_law) {}
 
