@@ -100,9 +100,9 @@ std::string first_sentence(const std::string& text) {
   static const char* const kAbbreviations[] = {"al", "e.g", "i.e", "Eq", "Fig", "Phys", "Rev", "Chem", "Eng", "vs"};
   for (auto end = text.find(". "); end != std::string::npos; end = text.find(". ", end + 1)) {
     if (end + 2 >= text.size() || !std::isupper(static_cast<unsigned char>(text[end + 2]))) continue;
-    const auto word = text.find_last_of(" (", end);
-    const std::string before =
-        text.substr(word == std::string::npos ? 0 : word + 1, end - (word == std::string::npos ? 0 : word + 1));
+    const auto space = text.find_last_of(" (", end);
+    const std::size_t word = space == std::string::npos ? 0 : space + 1;
+    const std::string before = text.substr(word, end - word);
     if (std::find(std::begin(kAbbreviations), std::end(kAbbreviations), before) == std::end(kAbbreviations))
       return text.substr(0, end + 1);
   }

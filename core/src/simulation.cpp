@@ -65,12 +65,10 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
 void Simulation::check_resources(const Scenario& scenario,
                                  const std::vector<std::pair<Family, const Component*>>& families) {
   ResourcePlan plan;
-  for (const int pass : {0, 1, 2})
+  const auto pass_of = [](Family f) { return f == Family::insertion ? 0 : f == Family::gas ? 1 : 2; };
+  for (int pass = 0; pass < 3; ++pass)
     for (const auto& [family, c] : families)
-      if (pass == 0   ? family == Family::insertion
-          : pass == 1 ? family == Family::gas
-                      : family != Family::insertion && family != Family::gas)
-        c->plan(plan, settings_);
+      if (pass_of(family) == pass) c->plan(plan, settings_);
   // The core's share per particle: state, neighbour list, contact history,
   // sorting scratch (48.6 MB peak for the 30,000-particle reference bed,
   // docs/performance.md, is about 1.1 kB a particle with the program itself).

@@ -452,11 +452,11 @@ TEST(CheckpointComponents, ValuesNoRunWritesAreRefusedNamingTheCheckpoint) {
 
 namespace {
 
-// Rewrites a numeric dataset of a checkpoint through `edit` (its values as
-// doubles or int64, whichever it holds; a size change included).
+// Rewrites a numeric dataset of a checkpoint through `change` (its values
+// as T; a size change included), replacing it as replace() does.
 template <class T, class Edit>
 void edit(const fs::path& file, const char* key, hid_t file_type, hid_t mem_type, Edit change) {
-  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   hid_t ds = H5Dopen2(f, key, H5P_DEFAULT);
   ASSERT_GE(ds, 0) << key;
   hid_t space = H5Dget_space(ds);
@@ -467,15 +467,16 @@ void edit(const fs::path& file, const char* key, hid_t file_type, hid_t mem_type
   if (!v.empty()) H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
   H5Sclose(space);
   H5Dclose(ds);
-  change(v);
-  H5Ldelete(f, key, H5P_DEFAULT);
-  dims[0] = v.size() / (rank == 2 ? dims[1] : 1);
-  space = H5Screate_simple(rank, dims, nullptr);
-  ds = H5Dcreate2(f, key, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (!v.empty()) H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Dclose(ds);
-  H5Sclose(space);
   H5Fclose(f);
+  change(v);
+  dims[0] = v.size() / (rank == 2 ? dims[1] : 1);
+  replace(file, key, [&](hid_t into) {
+    hid_t out_space = H5Screate_simple(rank, dims, nullptr);
+    hid_t out = H5Dcreate2(into, key, file_type, out_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (!v.empty()) H5Dwrite(out, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(out);
+    H5Sclose(out_space);
+  });
 }
 
 }  // namespace
