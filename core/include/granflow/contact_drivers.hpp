@@ -75,6 +75,7 @@ struct ContactScratch {
     double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];  // radii and collisional masses of i and j
     double wall_overlap[kBatch];                            // walls: r_i - (x_i - p) . n
     double h0[kBatch], h1[kBatch], h2[kBatch];              // tangential spring, updated in place
+    double memory[kMaxContactMemory][kBatch];               // the law's own values (memory_of<Law>()), in place
     double fx[kBatch], fy[kBatch], fz[kBatch];              // force on i
     double tx[kBatch], ty[kBatch], tz[kBatch];              // n x F_t
     int coef[kBatch];                                       // index into the law's coefficient table
@@ -95,7 +96,7 @@ struct ContactScratch {
 };
 
 // The per-contact computation of a batch: contact geometry, the law's
-// coefficients (Law::coefficients(coef, kinematics), inlined), the tangential
+// coefficients (Law::coefficients(coef, kinematics[, memory]), inlined), the tangential
 // spring, and the force and n x F_t of each contact. For particle pairs
 // (dx, dy, dz) is x_i - x_j; for walls (kWall) it is the wall's unit normal,
 // wall_overlap holds the overlap, the wall's mass is infinite and its radius zero.
@@ -103,6 +104,7 @@ template <class Law, bool kWall, class Coef>
 [[gnu::always_inline]] inline void contact_batch(ContactScratch::Batch& B, const Coef* coef, std::size_t count,
                                                  double dt) {
   const int* ci = B.coef;
+  constexpr int kM = memory_of<Law>();
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     double nx, ny, nz;
@@ -125,7 +127,15 @@ template <class Law, bool kWall, class Coef>
     const double uy = B.vy[q] - (B.wz[q] * nx - B.wx[q] * nz);
     const double uz = B.vz[q] - (B.wx[q] * ny - B.wy[q] * nx);
     c.vn = ux * nx + uy * ny + uz * nz;
-    const ContactCoefficients cc = Law::coefficients(coef[ci[q]], c);  // a gather from the law's small table
+    ContactCoefficients cc;
+    if constexpr (kM == 0) {
+      cc = Law::coefficients(coef[ci[q]], c);  // a gather from the law's small table
+    } else {
+      ContactMemory<kM> mem;
+      for (int k = 0; k < kM; ++k) mem.value[k] = B.memory[k][q];
+      cc = Law::coefficients(coef[ci[q]], c, mem);
+      for (int k = 0; k < kM; ++k) B.memory[k][q] = mem.value[k];
+    }
     double fx, fy, fz;
     tangential_force(cc, nx, ny, nz, ux - c.vn * nx, uy - c.vn * ny, uz - c.vn * nz, dt, B.h0[q], B.h1[q], B.h2[q], fx,
                      fy, fz);
@@ -147,9 +157,10 @@ template <class Law, bool kWall, class Coef>
 //     later block are deferred and added after all blocks, in block order: no
 //     atomics, and the same sums run to run.
 // Table: const Coef* pair_table() const;  int pair_index(int species_i, int species_j) const;
-// Law:   static ContactCoefficients coefficients(const Coef&, const ContactKinematics&)
+// Law:   static ContactCoefficients coefficients(const Coef&, const ContactKinematics&[, ContactMemory<N>&])
 template <class Law, class Table>
 void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratch& scratch) {
+  constexpr int kM = memory_of<Law>();
   const auto* coef = table.pair_table();
   auto& P = st.particles;
   const Vec3* x = P.position();
@@ -165,7 +176,11 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
   double* hist = st.contact_history.data();
   std::uint8_t* touching = st.contact_history.in_contact();
   const auto& blocks = st.neighbors.blocks();
-  const auto stride = static_cast<std::size_t>(st.contact_history.width());  // (at least kSpringWidth)
+  const auto stride = static_cast<std::size_t>(st.contact_history.width());  // (at least kSpringWidth + kM)
+  if (stride < std::size_t{kSpringWidth + kM})
+    throw RunError("the contact history holds " + std::to_string(stride) +
+                   " values per contact; the contact law needs " + std::to_string(kSpringWidth + kM) +
+                   " (request_neighbors at setup)");
   const int nb = static_cast<int>(blocks.size());
   scratch.blocks.resize(blocks.size());
   if (st.neighbors.size() == 0) return;
@@ -205,6 +220,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
       if (ended[q]) {
         double* h = hist + stride * (k0 + q);
         h[0] = h[1] = h[2] = 0;
+        for (int k = 0; k < kM; ++k) h[kSpringWidth + k] = 0;
       }
     }
     sc.deferred.clear();
@@ -230,6 +246,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
         B.ri[q] = ri, B.rj[q] = rj, B.mi[q] = m[i], B.mj[q] = m[j];
         const double* h = hist + stride * std::size_t{k};
         B.h0[q] = h[0], B.h1[q] = h[1], B.h2[q] = h[2];
+        for (int c = 0; c < kM; ++c) B.memory[c][q] = h[kSpringWidth + c];
         B.coef[q] = table.pair_index(s[i], s[j]);
       }
       contact_batch<Law, false>(B, coef, nq, dt);
@@ -238,6 +255,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
         const std::uint32_t i = a[k], j = b[k];
         double* h = hist + stride * std::size_t{k};
         h[0] = B.h0[q], h[1] = B.h1[q], h[2] = B.h2[q];
+        for (int c = 0; c < kM; ++c) h[kSpringWidth + c] = B.memory[c][q];
         const double fx = B.fx[q], fy = B.fy[q], fz = B.fz[q], tx = B.tx[q], ty = B.ty[q], tz = B.tz[q];
         double *Fi = Fd + 3 * std::size_t{i}, *Ti = Td + 3 * std::size_t{i};
         const double ri = r[i];
@@ -272,11 +290,13 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
   const std::size_t nw = st.walls.size(), n = P.size();
   if (nw == 0 || n == 0) return;
   if (nw > 64) throw RunError("at most 64 walls are supported, the scene has " + std::to_string(nw));
-  // Wall history rows follow the particles' array order (State::reorder moves them).
-  constexpr std::size_t kW = kSpringWidth;
-  if (st.wall_history_width != kSpringWidth || st.wall_history.size() != n * nw * kW) {
-    if (st.wall_history_width != kSpringWidth) st.wall_history.clear();
-    st.wall_history_width = kSpringWidth;
+  // Wall history rows follow the particles' array order (State::reorder
+  // moves them): the spring, then the law's memory.
+  constexpr int kM = memory_of<Law>();
+  constexpr std::size_t kW = kSpringWidth + kM;
+  if (st.wall_history_width != int{kW} || st.wall_history.size() != n * nw * kW) {
+    if (st.wall_history_width != int{kW}) st.wall_history.clear();
+    st.wall_history_width = int{kW};
     st.wall_history.resize(n * nw * kW, 0.0);  // particles are only appended: old rows keep their place
   }
   if (st.wall_contacts.size() != n) st.wall_contacts.resize(n, 0);
@@ -322,7 +342,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
       if (std::uint64_t ended = touching[i] & ~bits) {  // rare
         for (; ended; ended &= ended - 1) {
           double* h = history(i, static_cast<std::size_t>(__builtin_ctzll(ended)));
-          h[0] = h[1] = h[2] = 0;
+          std::fill_n(h, kW, 0.0);
         }
       }
       touching[i] = bits;
@@ -344,6 +364,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
         B.ri[q] = r[i], B.wall_overlap[q] = r[i] - (x[i] - wall.point).dot(wall.normal), B.mi[q] = m[i];
         const double* h = history(i, k);
         B.h0[q] = h[0], B.h1[q] = h[1], B.h2[q] = h[2];
+        for (int c = 0; c < kM; ++c) B.memory[c][q] = h[kSpringWidth + c];
         B.coef[q] = static_cast<int>(k);
       }
       contact_batch<Law, true>(B, coef, nq, dt);
@@ -352,6 +373,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
         const std::size_t i = e >> 6, k = e & 63;
         double* h = history(i, k);
         h[0] = B.h0[q], h[1] = B.h1[q], h[2] = B.h2[q];
+        for (int c = 0; c < kM; ++c) h[kSpringWidth + c] = B.memory[c][q];
         F[i] += Vec3(B.fx[q], B.fy[q], B.fz[q]);
         T[i] -= r[i] * Vec3(B.tx[q], B.ty[q], B.tz[q]);
       }

@@ -43,29 +43,56 @@ struct ContactCoefficients {
   double mu;     // Coulomb friction
 };
 
-// What the shared loop keeps per contact: the tangential spring xi. The
-// pair history may be wider (ContactHistory::set_width before setup): the
-// loop keeps its spring in the first kSpringWidth values of each row and
-// leaves the rest to whoever widened it.
+// What the shared loop keeps per contact: the tangential spring xi, in the
+// first kSpringWidth values of each history row. A law may keep values of
+// its own per contact after the spring (its memory, below). The pair
+// history may be wider still (ContactHistory::set_width before setup): the
+// loop leaves the rest of each row to whoever widened it.
 inline constexpr int kSpringWidth = 3;
+
+// A law's own values per contact (a largest overlap, a rolling spring):
+// a law that declares
+//     static constexpr int kMemory = N;   // 1 <= N <= kMaxContactMemory
+// is called with a third argument, ContactMemory<N>& memory, that it reads
+// and writes. The values are 0 when a contact begins, kept while it lasts
+// (over neighbour-list rebuilds, particle reorders and checkpoints, for
+// particle pairs and particle-wall contacts alike) and dropped when it ends.
+inline constexpr int kMaxContactMemory = 4;
+template <int N>
+struct ContactMemory {
+  double value[static_cast<std::size_t>(N)];
+};
+// The N a law declares, 0 for a law without memory.
+template <class Law>
+constexpr int memory_of() {
+  if constexpr (requires { Law::kMemory; }) {
+    static_assert(Law::kMemory >= 1 && Law::kMemory <= kMaxContactMemory,
+                  "a contact law keeps 1 to kMaxContactMemory values of its own per contact");
+    return Law::kMemory;
+  } else {
+    return 0;
+  }
+}
 
 // What a law provides (curiously recurring template in ContactLaw,
 // granflow/contact_table.hpp: resolved at compile time, no virtual call per pair):
 //     static ContactCoefficients coefficients(const Coef&, const ContactKinematics&)
 // computing fn, k_t, eta_t and mu from one contact's kinematics and the
-// coefficients of its species pair or wall (Coef, from the law's table).
+// coefficients of its species pair or wall (Coef, from the law's table);
+// with kMemory = N, coefficients(const Coef&, const ContactKinematics&, ContactMemory<N>&).
 // The loops that call it, over batches of contacts in SIMD, are
 // granflow/contact_drivers.hpp; a law author does not need to read them.
 
-// Enables the neighbour list and the per-contact history (at least the
-// tangential spring) at setup, with the law's `skin` parameter or, when the
-// scene leaves it out, 0.2 of the largest particle diameter.
-inline void request_neighbors(State& st, const Parameters& p) {
+// Enables the neighbour list and the per-contact history (at least
+// `width` values: the tangential spring and the law's memory) at setup,
+// with the law's `skin` parameter or, when the scene leaves it out, 0.2 of
+// the largest particle diameter.
+inline void request_neighbors(State& st, const Parameters& p, int width = kSpringWidth) {
   if (p.has("skin"))
     st.neighbors.request(p.number("skin"));
   else
     st.neighbors.request_relative(0.2);
-  if (st.contact_history.width() < kSpringWidth) st.contact_history.set_width(kSpringWidth);
+  if (st.contact_history.width() < width) st.contact_history.set_width(width);
 }
 
 // The lightest collisional mass and the smallest radius of each species

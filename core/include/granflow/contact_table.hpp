@@ -8,6 +8,8 @@
 // coefficients the force loop uses.
 #pragma once
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <functional>
 #include <string>
 #include <vector>
@@ -163,7 +165,9 @@ class ContactTable {
 // learns the walls at its first force call, and runs the shared contact loop
 // with the coefficients of `Law`, which provides
 //     static ContactCoefficients coefficients(const Coef&, const ContactKinematics&)
-// (curiously recurring template: resolved at compile time, no virtual call per pair).
+// or, for a law with memory (granflow/contact_loop.hpp), the same with a
+// third argument ContactMemory<Law::kMemory>& (curiously recurring template:
+// resolved at compile time, no virtual call per pair).
 template <class Law, class Input, class Coef>
 class ContactLaw : public Component {
  public:
@@ -176,12 +180,38 @@ class ContactLaw : public Component {
   void run(Stage stage, RunContext& ctx) override {
     State& st = ctx.state;
     if (stage == Stage::setup) {
-      request_neighbors(st, params_);
+      request_neighbors(st, params_, kSpringWidth + memory_of<Law>());
       return;
     }
     if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
     apply_pair_contacts<Law>(st, ctx.dt, table_, scratch_);
     apply_wall_contacts<Law>(st, ctx.dt, table_, scratch_);
+  }
+
+  // For step_limit: the shortest contact time(coef, m*) over the species
+  // pairs (m* of their lightest particles) and the walls (m* = the lightest
+  // particle's mass), with what sets it: "<who> (<describe(coef, m*)>)".
+  template <class Time, class Describe>
+  std::optional<StepLimit> shortest_contact(const State& st, Time time, Describe describe) const {
+    const auto ex = species_extremes(st);
+    std::optional<StepLimit> best;
+    auto consider = [&](const Coef& c, double m, const std::string& who) {
+      if (!std::isfinite(m)) return;
+      const double t = time(c, m);
+      if (!best || t < best->contact_time) best = StepLimit{t, who + " (" + describe(c, m) + ")"};
+    };
+    const auto ns = static_cast<int>(table_.species_count());
+    for (int a = 0; a < ns; ++a)
+      for (int b = a; b < ns; ++b) {
+        const double ma = ex.lightest[static_cast<std::size_t>(a)], mb = ex.lightest[static_cast<std::size_t>(b)];
+        consider(table_.pair(a, b), ma * mb / (ma + mb),
+                 "the lightest " + st.species[a].name + "-" + st.species[b].name + " pair");
+      }
+    const double m_any = ex.lightest.empty() ? INFINITY : *std::min_element(ex.lightest.begin(), ex.lightest.end());
+    if (table_.walls_resolved(st.walls))
+      for (std::size_t k = 0; k < st.walls.size(); ++k)
+        consider(table_.wall(k), m_any, "the lightest particle on wall " + st.walls[k].name);
+    return best;
   }
 
  protected:

@@ -102,31 +102,19 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
   // particles: t_n = pi sqrt(m / (k_n - eta_n^2 / 4m)) = sqrt(m / k_n) sqrt(pi^2 + ln^2 e),
   // and the tangential t_t = pi sqrt(m_t / (k_t - eta_t^2 / 4 m_t)), m_t = (2/7) m.
   std::optional<StepLimit> step_limit(const State& st) const override {
-    const auto ex = species_extremes(st);
-    std::optional<StepLimit> best;
-    auto consider = [&](const Law& l, double m, const std::string& who) {
-      if (!std::isfinite(m)) return;
-      const double tn = M_PI * std::sqrt(m / (l.kn - l.cn * l.cn / 4));
-      const double mt = 2.0 / 7.0 * m, eta_t = l.ct * std::sqrt(m);
-      const double kt_eff = l.kt - eta_t * eta_t / (4 * mt);
-      const double tt = (l.mu > 0 && kt_eff > 0) ? M_PI * std::sqrt(mt / kt_eff) : INFINITY;
-      const double t = std::min(tn, tt);
-      if (!best || t < best->contact_time)
-        best = StepLimit{t, who + " (m_eff = " + number_text(m) + " kg, k_n = " + number_text(l.kn) +
-                                " N/m, k_t = " + number_text(l.kt) + " N/m)"};
-    };
-    const auto ns = static_cast<int>(table_.species_count());
-    for (int a = 0; a < ns; ++a)
-      for (int b = a; b < ns; ++b) {
-        const double ma = ex.lightest[static_cast<std::size_t>(a)], mb = ex.lightest[static_cast<std::size_t>(b)];
-        consider(table_.pair(a, b), ma * mb / (ma + mb),
-                 "the lightest " + st.species[a].name + "-" + st.species[b].name + " pair");
-      }
-    const double m_any = *std::min_element(ex.lightest.begin(), ex.lightest.end());
-    if (table_.walls_resolved(st.walls))
-      for (std::size_t k = 0; k < st.walls.size(); ++k)
-        consider(table_.wall(k), m_any, "the lightest particle on wall " + st.walls[k].name);
-    return best;
+    return shortest_contact(
+        st,
+        [](const Law& l, double m) {
+          const double tn = M_PI * std::sqrt(m / (l.kn - l.cn * l.cn / 4));
+          const double mt = 2.0 / 7.0 * m, eta_t = l.ct * std::sqrt(m);
+          const double kt_eff = l.kt - eta_t * eta_t / (4 * mt);
+          const double tt = (l.mu > 0 && kt_eff > 0) ? M_PI * std::sqrt(mt / kt_eff) : INFINITY;
+          return std::min(tn, tt);
+        },
+        [](const Law& l, double m) {
+          return "m_eff = " + number_text(m) + " kg, k_n = " + number_text(l.kn) + " N/m, k_t = " + number_text(l.kt) +
+                 " N/m";
+        });
   }
 
   // The force law per contact (called by the shared loop).
