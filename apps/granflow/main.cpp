@@ -1,4 +1,4 @@
-// granflow command line: run, validate, describe, plugins, reference.
+// granflow command line: run, validate, sweep, describe, plugins, reference.
 // Every user error ends in one line "granflow: error: ..." and a non-zero exit.
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +14,7 @@
 #include "granflow/simulation.hpp"
 #include "granflow/user_config.hpp"
 #include "granflow/version.hpp"
+#include "sweep.hpp"
 
 namespace fs = std::filesystem;
 using namespace granflow;
@@ -23,14 +24,28 @@ namespace {
 const char* kUsage = R"(usage: granflow <command> [options]
 
 commands:
-  run FILE [--output DIR] [--overwrite] [--threads N] [--quiet] [--restart CHECKPOINT]
-           [--allow-scene-plugins]
-                     run a scenario; prints where its output went. --restart continues
-                     the run that wrote CHECKPOINT (same scene, build and thread count)
-                     to end_time, in the checkpoint's folder unless --output is given
-  validate FILE [--allow-scene-plugins]
+  run FILE [--set KEY=VALUE ...] [--output DIR] [--overwrite] [--threads N] [--quiet]
+           [--restart CHECKPOINT] [--allow-scene-plugins]
+                     run a scenario; prints where its output went. --set changes one
+                     value of the scene (KEY dotted: components.box.frequency=75 Hz;
+                     a list item by index: components.contact.walls.0.friction=0).
+                     --restart continues the run that wrote CHECKPOINT (same scene and
+                     --set values, build and thread count) to end_time, in the
+                     checkpoint's folder unless --output is given
+  validate FILE [--set KEY=VALUE ...] [--allow-scene-plugins]
                      check a scenario (files, plugins, every parameter, the memory and
                      disk it plans against this machine) without running it
+  sweep FILE --vary KEY=V1,V2,... [--vary ...] [--output DIR] [--jobs N] [--threads N]
+           [--allow-scene-plugins]
+                     run the scene at every point of the grid of the --vary values
+                     (each point a `run --set ...` in DIR/<point>/, default
+                     runs/sweep-<scene>), --jobs at once (default: one per core, with
+                     the cores' threads split between them); validates every point
+                     first; run again to resume (finished runs are kept, unfinished
+                     ones continue from their last checkpoint). Writes DIR/sweep.csv
+                     (outcome, time to form, mixing index, wall time, particle-steps/s
+                     per run) and, for shaken scenes that classify segregation,
+                     DIR/phase_diagram.svg (Gamma against frequency)
   describe NAME      parameters of a component type, or of a section
                      (simulation, species, plugins, components)
   plugins            list the plugins found, their versions and components
@@ -106,6 +121,7 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   opt.memory_limit = g_config.memory_limit;
   opt.disk_reserve = g_config.disk_reserve;
   bool allow_scene_plugins = false;
+  std::vector<std::string> sets;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--output" && !validate_only) {
@@ -124,6 +140,9 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
       opt.restart = args[++i];
     } else if (a == "--overwrite" && !validate_only) {
       opt.overwrite = true;
+    } else if (a == "--set") {
+      if (i + 1 >= args.size()) throw Usage("--set needs KEY=VALUE (e.g. --set components.box.frequency=75Hz)");
+      sets.push_back(args[++i]);
     } else if (a == "--allow-scene-plugins") {
       allow_scene_plugins = true;
     } else if (a == "--quiet" || a == "-q") {
@@ -142,6 +161,10 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
   add_user_dirs(loader);
   loader.allow_scene_plugins(allow_scene_plugins);
   Scenario sc = load_scenario(file);
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    set_scenario_value(sc, s, "--set " + s.substr(0, eq == std::string::npos ? s.size() : eq));
+  }
   ResolvedScenario r = resolve_scenario(sc, reg, loader);
   const std::size_t ncomp = r.components.size();
   Simulation sim(sc, r, opt);  // constructors check cross-parameter rules
@@ -255,6 +278,7 @@ int main(int argc, char** argv) {
     g_config = load_user_config();
     if (cmd == "run") return cmd_run(rest, false);
     if (cmd == "validate") return cmd_run(rest, true);
+    if (cmd == "sweep") return cmd_sweep(rest, SweepContext{g_plugin_paths, g_config});
     if (cmd == "describe") return cmd_describe(rest);
     if (cmd == "plugins") return cmd_plugins(rest);
     if (cmd == "reference") return cmd_reference(rest);
@@ -263,7 +287,7 @@ int main(int argc, char** argv) {
                 << ")\n";
       return 0;
     }
-    std::string hint = did_you_mean(cmd, {"run", "validate", "describe", "plugins", "reference", "version"});
+    std::string hint = did_you_mean(cmd, {"run", "validate", "sweep", "describe", "plugins", "reference", "version"});
     throw Usage("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; " + hint));
   } catch (const Usage& e) {
     std::cerr << "granflow: " << e.what() << "\n"

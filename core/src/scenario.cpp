@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace granflow {
 
@@ -123,6 +124,63 @@ Scenario load_scenario_text(const std::string& text, const std::string& name, co
   s.root = l.load_node(parse_yaml_text(text, (base_dir / name).string()), base_dir / name);
   s.files = l.files;
   return s;
+}
+
+namespace {
+void relocate(YNode& n, const SourceLocation& at) {
+  n.location = at;
+  for (auto& item : n.items) relocate(item, at);
+  for (auto& e : n.entries) e.key_location = at, relocate(e.node, at);
+}
+}  // namespace
+
+void set_scenario_value(Scenario& scenario, const std::string& assignment, const std::string& origin) {
+  const SourceLocation at{origin, 0, 0};
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(at, "'" + assignment + "' is not KEY=VALUE (e.g. components.box.frequency=55 Hz)");
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  std::vector<std::string> path;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    path.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (path.back().empty())
+      throw InputError(at, "'" + key + "' has an empty part; a key is dotted names, e.g. components.box.frequency");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YNode parsed = parse_yaml_text(value, origin);
+  relocate(parsed, at);
+  YNode* node = &scenario.root;
+  std::string walked;
+  for (const auto& part : path) {
+    const std::string here = walked.empty() ? std::string("the scene") : "'" + walked + "'";
+    walked += (walked.empty() ? "" : ".") + part;
+    if (node->is_sequence()) {
+      char* end = nullptr;
+      const unsigned long k = std::strtoul(part.c_str(), &end, 10);
+      if (*end != '\0' || part[0] == '-' || k >= node->items.size())
+        throw InputError(at,
+                         here + " is a list of " + std::to_string(node->items.size()) + " item" +
+                             (node->items.size() == 1 ? "" : "s") + ": '" + part + "' is not " +
+                             (node->items.empty() ? std::string("an index into it")
+                                                  : "an index from 0 to " + std::to_string(node->items.size() - 1)));
+      node = &node->items[k];
+      continue;
+    }
+    if (node->is_null()) node->kind = YNode::Kind::Map, node->location = at;
+    if (!node->is_map())
+      throw InputError(at, here + " is " + node->kind_name() + " (" + node->location.str() + "), not a map with '" +
+                               part + "' in it");
+    YNode* next = node->find(part);
+    if (!next) {
+      node->entries.push_back({part, at, YNode{}});
+      next = &node->entries.back().node;
+      next->location = at;
+    }
+    node = next;
+  }
+  *node = std::move(parsed);
 }
 
 // ---- the scenario's own sections ---------------------------------------------------

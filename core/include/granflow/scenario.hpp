@@ -34,6 +34,15 @@ Scenario load_scenario(const std::filesystem::path& file);
 // The same for text already in memory; includes resolve against `base_dir`.
 Scenario load_scenario_text(const std::string& text, const std::string& name, const std::filesystem::path& base_dir);
 
+// A value set from outside the files (`granflow run --set`, a sweep's
+// --vary): `assignment` is KEY=VALUE, KEY a dotted path into the resolved
+// tree (`components.box.frequency`; a list item by its index,
+// `components.contact.walls.0.friction`), VALUE YAML (`55 Hz`, `[0, 0, -1]`).
+// Missing map keys are added (the validation that follows names an unknown
+// one, with its place `origin`, e.g. "--set components.box.frequency").
+// Throws InputError for a malformed assignment or a path through a value.
+void set_scenario_value(Scenario& scenario, const std::string& assignment, const std::string& origin);
+
 // The schema of the scenario's own sections (simulation, plugins, species and
 // the keys every component block accepts), for validation and the reference.
 const ParamSchema& simulation_schema();

@@ -1,0 +1,200 @@
+// `granflow run --set` and `granflow sweep`: a value set from the command
+// line reaches the physics (a particle in free flight ends where its
+// velocity, set from outside, takes it), a wrong key is named with a
+// suggestion, and a sweep runs every point of its grid, collects one CSV,
+// draws its phase diagram, and resumes without redoing a finished run.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using gftest::run_cli;
+using gftest::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+// One glass particle in free flight (no gravity, no walls) from z = 1 mm
+// for 0.01 s; scalar_series writes its height at the end.
+const char* kFlight =
+    "simulation: {time_step: 1e-5 s, end_time: 0.01 s}\n"
+    "species: {glass: {density: 2525 kg/m^3}}\n"
+    "components:\n"
+    "  p:\n    type: particle_list\n    particles:\n"
+    "      - {species: glass, radius: 55 um, position: [0, 0, 1 mm], velocity: [0, 0, 0.1]}\n"
+    "  integrator: {type: velocity_verlet}\n"
+    "  series: {type: scalar_series, every: 1000}\n";
+
+// A small bed in a shaken box, classified: 200 particles, 2000 steps.
+const char* kShaken =
+    "simulation: {time_step: 1e-6 s, end_time: 0.002 s, checkpoint: {every: 1000, keep: 2}}\n"
+    "species: {bronze: {density: 8900 kg/m^3}, glass: {density: 2525 kg/m^3}}\n"
+    "components:\n"
+    "  gravity: {type: gravity}\n"
+    "  box: {type: vibrating_box, hi: [1 mm, 0.65 mm, 6 mm], frequency: 55 Hz, gamma: 2}\n"
+    "  bed:\n    type: random_mixed\n    region_min: [0, 0, 0]\n    region_max: [1 mm, 0.65 mm, 4 mm]\n"
+    "    groups: [{species: bronze, count: 50, radius: 55 um}, {species: glass, count: 150, radius: 55 um}]\n"
+    "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.9, friction: 0.1}\n"
+    "  integrator: {type: symplectic_euler}\n"
+    "  segregation: {type: segregation, every: 100, bins: 5}\n";
+
+// The last row's mean height of glass in a run's series.csv.
+double final_height(const fs::path& run) {
+  std::ifstream f(run / "series.csv");
+  std::string header, line, last;
+  std::getline(f, header);
+  while (std::getline(f, line)) last = line;
+  std::vector<std::string> names, cells;
+  std::stringstream h(header), r(last);
+  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  for (std::string c; std::getline(r, c, ',');) cells.push_back(c);
+  for (std::size_t k = 0; k < names.size() && k < cells.size(); ++k)
+    if (names[k] == "mean_z_glass") return std::stod(cells[k]);
+  return NAN;
+}
+
+std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
+  std::ifstream f(file);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> cells;
+    std::string cur;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.push_back(cur), cur.clear();
+      else
+        cur += c;
+    }
+    cells.push_back(cur);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }
+
+}  // namespace
+
+// z(T) = z0 + v T: 1 mm + 0.3 m/s x 0.01 s = 4 mm with the velocity set
+// from the command line (the file says 0.1 m/s: 2 mm).
+TEST(RunSet, AValueSetOnTheCommandLineReachesThePhysics) {
+  TempDir d;
+  std::ofstream(d.path() / "flight.yaml") << kFlight;
+  auto r = run_cli("run flight.yaml --quiet --output plain", d.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(final_height(d.path() / "plain"), 2e-3, 1e-9);
+  r = run_cli("run flight.yaml --quiet --output set --set 'components.p.particles.0.velocity=[0, 0, 30 cm/s]'",
+              d.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(final_height(d.path() / "set"), 4e-3, 1e-9);
+}
+
+TEST(RunSet, AWrongKeyOrPathIsNamedWithWhatWouldBeValid) {
+  TempDir d;
+  std::ofstream(d.path() / "flight.yaml") << kFlight;
+  struct Case {
+    std::string set, expect;
+  };
+  const Case cases[] = {
+      {"simulation.end_tme=1", "--set simulation.end_tme: unknown key 'end_tme'"},
+      {"simulation.end_tme=1", "did you mean 'end_time'?"},
+      {"components.p.particles.1.radius=1", "is a list of 1 item: '1' is not an index from 0 to 0"},
+      {"simulation.end_time.x=1", "'simulation.end_time' is a single value (flight.yaml:1:"},
+      {"simulation.end_time", "is not KEY=VALUE"},
+      {"simulation.end_time=-1 s", "value -1 s is out of range"},
+  };
+  for (const auto& c : cases) {
+    auto r = run_cli("validate flight.yaml --set '" + c.set + "'", d.path());
+    EXPECT_EQ(r.status, 1) << c.set;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.set << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(d.path() / "runs"));  // nothing written
+}
+
+// Two velocities, one per point (a value with commas inside brackets); each
+// point's run ends at its own height; the CSV has a row per point.
+TEST(Sweep, EveryPointRunsWithItsValueAndIsCollected) {
+  TempDir d;
+  std::ofstream(d.path() / "flight.yaml") << kFlight;
+  auto r = run_cli(
+      "sweep flight.yaml --output sw --jobs 2 --vary 'components.p.particles.0.velocity=[0, 0, 0.1],[0, 0, 0.2]'",
+      d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto rows = csv_rows(d.path() / "sw/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u) << r.out;
+  EXPECT_EQ(rows[0][0], "point");
+  EXPECT_EQ(rows[0][1], "components.p.particles.0.velocity");
+  const double expected[] = {2e-3, 3e-3};
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_EQ(rows[k][2], "done") << rows[k][0];
+    EXPECT_NEAR(final_height(d.path() / "sw" / rows[k].back()), expected[k - 1], 1e-9) << rows[k][0];
+    EXPECT_GT(std::stod(rows[k][7]), 0) << "particle-steps/s of " << rows[k][0];
+  }
+  EXPECT_EQ(rows[1][1], "[0, 0, 0.1]");
+  EXPECT_FALSE(fs::exists(d.path() / "sw/phase_diagram.svg"));  // (not shaken: no diagram)
+}
+
+// A shaken, classified scene: the outcome per point, the phase diagram;
+// run again, finished runs are kept as they are, an unfinished one continues
+// from its checkpoint; a different grid in the same folder is refused.
+TEST(Sweep, ResumesWithoutRedoingAFinishedRunAndDrawsThePhaseDiagram) {
+  TempDir d;
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  const std::string sweep =
+      "sweep bed.yaml --output sw --vary components.box.frequency=50,100 --vary 'components.box.gamma=2,3'";
+  auto r = run_cli(sweep, d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  auto rows = csv_rows(d.path() / "sw/sweep.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k][3], "done");
+    EXPECT_TRUE(rows[k][4] == "mixed" || rows[k][4] == "top" || rows[k][4] == "middle" || rows[k][4] == "bottom")
+        << rows[k][4];
+    EXPECT_EQ(rows[k][10], rows[k][2]);  // the gamma column: the box's
+  }
+  EXPECT_EQ(rows[3][9], "100");  // frequency of point 2 (100 Hz, Gamma 2)
+  const std::string svg = gftest::read_file(d.path() / "sw/phase_diagram.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("frequency f [Hz]"), std::string::npos);
+
+  // Point 3 loses its end (as if killed after its checkpoint at step 1000).
+  const fs::path p0 = d.path() / "sw" / rows[1].back(), p3 = d.path() / "sw" / rows[4].back();
+  const auto kept = mtime(p0 / "timing.txt");
+  fs::remove(p3 / "timing.txt");
+  fs::remove(p3 / "checkpoint_0000002000.h5");
+  r = run_cli(sweep, d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("(3 already done)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("continued from checkpoint_"), std::string::npos) << r.out;
+  EXPECT_EQ(mtime(p0 / "timing.txt"), kept);  // not run again
+  EXPECT_TRUE(fs::exists(p3 / "timing.txt"));
+  rows = csv_rows(d.path() / "sw/sweep.csv");
+  EXPECT_EQ(rows[4][3], "done");
+
+  r = run_cli("sweep bed.yaml --output sw --vary components.box.frequency=50,150", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("records another sweep"), std::string::npos) << r.err;
+}
+
+// A bad value fails before any run starts, naming the point.
+TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
+  TempDir d;
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  auto r = run_cli("sweep bed.yaml --output sw --vary components.box.frequency=50,-5", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("(in the sweep's point components.box.frequency=-5)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.path() / "sw"));
+  r = run_cli("sweep bed.yaml --vary components.box.frequency=", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("is not KEY=V1,V2"), std::string::npos) << r.err;
+  r = run_cli("sweep bed.yaml", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("needs at least one --vary"), std::string::npos) << r.err;
+}
