@@ -150,11 +150,14 @@ std::int64_t to_integer(double v) {
 }
 
 // Values to fill an entry with, as many as its extent holds (capped: a bigger
-// extent is declared without its data).
-constexpr std::uint64_t kMaxWritten = 1 << 16;
+// extent is declared without its data). Variable-length values are capped
+// lower: HDF5 puts each in the global heap, and 65,536 of them took the
+// sanitized target 7 minutes to write (a libFuzzer timeout in CI, input
+// 7f00 6868 6868 0020 ff00 6b), with nothing more to find in the reader.
+constexpr std::uint64_t kMaxWritten = 1 << 16, kMaxWrittenVariable = 1 << 10;
 void fit_values(Entry& e) {
   const std::uint64_t n = count(e);
-  if (n > kMaxWritten) {
+  if (n > (e.type == Type::vlen || e.type == Type::vstr ? kMaxWrittenVariable : kMaxWritten)) {
     e.unwritten = true;
     return;
   }
