@@ -51,6 +51,15 @@ target_compile_definitions(granflow_verification_tests PRIVATE ${test_defs})
 add_dependencies(granflow_verification_tests ${test_plugins})
 gtest_discover_tests(granflow_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
 
+# The fast regression of the segregation mechanism (regression/): minutes, so
+# left out of the sanitizer build (tools/sanitize.sh runs the other labels).
+add_executable(granflow_regression_tests regression/segregation_regression_test.cpp)
+target_link_libraries(granflow_regression_tests PRIVATE granflow_core GTest::gtest_main)
+target_include_directories(granflow_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(granflow_regression_tests PRIVATE ${test_defs})
+add_dependencies(granflow_regression_tests granflow granflow_plugins)
+gtest_discover_tests(granflow_regression_tests PROPERTIES LABELS regression TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+
 # Golden-output tests (golden/golden_test.cpp, docs/contributing.md): each
 # plugins/<family>/<name>/golden/<case>.yaml beside its <case>.expected.yaml.
 # The glob runs again at every build (CONFIGURE_DEPENDS), so a plugin's new

@@ -1,10 +1,15 @@
-# A small version of air_55Hz_G11.yaml for a first look: a tenth of the
-# reference bed in a box a tenth as wide (0.825 mm: three gas cells of
-# 0.275 mm across), 0.1 s of shaking. Not a validation run.
+# A small version of air_55Hz_G11.yaml, the README's default scene and the
+# test suite's fast regression (tests/regression/): a tenth of the reference
+# bed in a box a tenth as wide (0.825 mm: three gas cells of 0.275 mm
+# across), 0.4 s of shaking, by which the bronze has started to rise (Lacey
+# index about 0.76, bronze classified on top; in vacuum,
+# vacuum_55Hz_G11_small.yaml stays at 0.98). Not a reproduction: in this
+# narrow box a second bronze layer gathers on the floor, which the
+# reference bed does not show (docs/validation.md, "The fast regression").
 extends: air_55Hz_G11.yaml
 
 simulation:
-  end_time: 0.1 s
+  end_time: 0.4 s
   output: runs/air_55Hz_G11_small
   settle: {max_time: 1 s, speed: 5 mm/s}
   checkpoint: {every: 48077, keep: 1}
