@@ -257,7 +257,7 @@ void Simulation::restore(const fs::path& file) {
                                   "): line " + std::to_string(i + 1) +
                                   " of the resolved scene (as in scenario.resolved.yaml) differs: the checkpoint has " +
                                   was + ", " + info.scenario_file + " has " + now +
-                                  "; restart with the scene that wrote it, unchanged");
+                                  "; restart with the scene that wrote it, unchanged (and the same --set values)");
     }
   }
   if (core.text("provenance/plugins") != plugin_list(info))

@@ -198,3 +198,19 @@ TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("needs at least one --vary"), std::string::npos) << r.err;
 }
+
+// The --set values are part of the scene a checkpoint belongs to: a restart
+// without them is refused, saying so; with them it continues.
+TEST(RunSet, ARestartNeedsTheSameSetValues) {
+  TempDir d;
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  auto r = run_cli("run bed.yaml --quiet --output o --set components.box.frequency=75Hz", d.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_cli("run bed.yaml --quiet --restart o/checkpoint_0000001000.h5", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("'    frequency: 75Hz'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the same --set values"), std::string::npos) << r.err;
+  r = run_cli("run bed.yaml --quiet --restart o/checkpoint_0000001000.h5 --set components.box.frequency=75Hz",
+              d.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+}
