@@ -1,5 +1,6 @@
 #include "granflow/simulation.hpp"
 
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -243,7 +244,10 @@ void Simulation::check_start_inside_walls() const {
     double deepest = 0;
     for (std::size_t i = 0; i < P.size(); ++i) {
       const double overlap = r[i] - (x[i] - w.point).dot(w.normal);
-      if (overlap > 0.1 * r[i]) {
+      // (less the round-off of that difference, a few ulps of the numbers in
+      // it: a particle placed at exactly 10% is not refused by an ulp)
+      const double slack = 8 * DBL_EPSILON * (std::fabs(x[i].dot(w.normal)) + std::fabs(w.point.dot(w.normal)) + r[i]);
+      if (overlap > 0.1 * r[i] + slack) {
         if (count == 0 || overlap > deepest) deepest = overlap, worst = i;
         ++count;
       }

@@ -37,3 +37,43 @@ TEST(StartInsideWalls, ParticlesThroughAWallAtTheStartAreRefusedNamingTheInserte
   }
   EXPECT_FALSE(std::filesystem::exists(out)) << "output written for a refused start";
 }
+
+// A particle through a wall by exactly the 10% of its radius allowed is
+// accepted, whatever the round-off of its position and the wall's (before,
+// r - (x - p).n came out an ulp above 0.1 r for some and the start was
+// refused); by 10.1% it is refused. Every wall of boxes placed away from
+// the origin, radii from 10 um to 1 mm.
+TEST(StartInsideWalls, ExactlyTheAllowedOverlapIsAcceptedAndMoreIsNot) {
+  for (double r : {10e-6, 55e-6, 61.3e-6, 1e-3})
+    for (double lo : {0.0, 1e-3, 3.7e-3, 0.25}) {
+      const double hi = lo + 40 * r;
+      for (double excess : {1.0, 1.01}) {
+        const double in = (1 - 0.1 * excess) * r;  // centre distance from the wall
+        std::string particles;
+        const double mid = 0.5 * (lo + hi);
+        const double at[6][3] = {{lo + in, mid, mid}, {hi - in, mid, mid}, {mid, lo + in, mid},
+                                 {mid, hi - in, mid}, {mid, mid, lo + in}, {mid, mid, hi - in}};
+        for (const auto& p : at)
+          particles += gftest::fmt("      - {species: glass, radius: %.17g, position: [%.17g, %.17g, %.17g]}\n", r,
+                                   p[0], p[1], p[2]);
+        const std::string yaml = gftest::fmt(
+            "simulation: {time_step: 1e-9, end_time: 1e-9}\n"
+            "species: {glass: {density: 2525}}\n"
+            "components:\n"
+            "  box: {type: box, lo: [%.17g, %.17g, %.17g], hi: [%.17g, %.17g, %.17g]}\n"
+            "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.9}\n"
+            "  integrator: {type: velocity_verlet}\n"
+            "  bed:\n    type: particle_list\n    particles:\n%s",
+            lo, lo, lo, hi, hi, hi, particles.c_str());
+        bool refused = false;
+        try {
+          auto b = gftest::build(yaml);
+          b->sim->advance(1);
+        } catch (const InputError& e) {
+          refused = std::string(e.what()).find("start through wall") != std::string::npos;
+          if (!refused) ADD_FAILURE() << e.what();
+        }
+        EXPECT_EQ(refused, excess > 1) << "r = " << r << ", lo = " << lo << ", overlap " << 0.1 * excess << " r";
+      }
+    }
+}
