@@ -136,10 +136,11 @@ void Simulation::check_time_step() {
     if (!limit || !(limit->contact_time > 0)) continue;
     const double max_dt = fraction * limit->contact_time;
     if (dt <= max_dt) continue;
-    const std::string msg = "time step " + number_text(dt) + " s exceeds the limit " + number_text(max_dt) +
-                            " s = " + number_text(fraction) + " x the contact time " +
-                            number_text(limit->contact_time) + " s of " + limit->detail + " in component '" +
-                            e.instance + "' (" + e.type + ")";
+    std::string msg = "time step " + number_text(dt) + " s exceeds the limit " + number_text(max_dt) +
+                      " s = " + number_text(fraction) + " x the contact time " + number_text(limit->contact_time) +
+                      " s of " + limit->detail + " in component '" + e.instance + "' (" + e.type + ")";
+    if (!limit->set_by.empty())
+      msg += ", set by " + limit->set_by + " (if one is mistyped, e.g. N/mm for N/m, which is 1000 times, correct it)";
     if (!settings_.allow_large_time_step)
       throw InputError(time_step_location_,
                        msg +

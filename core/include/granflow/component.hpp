@@ -114,6 +114,10 @@ struct BuildContext {
 struct StepLimit {
   double contact_time = 0;  // [s]
   std::string detail;       // what sets it, e.g. "glass-glass, k_n = 20 N/m, m_eff = 1.8e-10 kg"
+  // The scene's values behind it, with their places, e.g. "stiffness =
+  // 2e+04 N/m (scene.yaml:7:30)": the guard names them, since a step that
+  // was fine before is refused when one of them is mistyped (20 N/mm).
+  std::string set_by;
 };
 
 // What a scene plans to use, added up before it runs (docs/security.md):

@@ -191,14 +191,18 @@ class ContactLaw : public Component {
   // For step_limit: the shortest contact time(coef, m*) over the species
   // pairs (m* of their lightest particles) and the walls (m* = the lightest
   // particle's mass), with what sets it: "<who> (<describe(coef, m*)>)".
+  // `set_by`: the law's parameters that set the time, named with their
+  // values and places in the guard's message (and said to be possibly
+  // overridden per pair or wall when the scene has such lists).
   template <class Time, class Describe>
-  std::optional<StepLimit> shortest_contact(const State& st, Time time, Describe describe) const {
+  std::optional<StepLimit> shortest_contact(const State& st, Time time, Describe describe,
+                                            const std::vector<std::string>& set_by = {}) const {
     const auto ex = species_extremes(st);
     std::optional<StepLimit> best;
     auto consider = [&](const Coef& c, double m, const std::string& who) {
       if (!std::isfinite(m)) return;
       const double t = time(c, m);
-      if (!best || t < best->contact_time) best = StepLimit{t, who + " (" + describe(c, m) + ")"};
+      if (!best || t < best->contact_time) best = StepLimit{t, who + " (" + describe(c, m) + ")", ""};
     };
     const auto ns = static_cast<int>(table_.species_count());
     for (int a = 0; a < ns; ++a)
@@ -211,7 +215,23 @@ class ContactLaw : public Component {
     if (table_.walls_resolved(st.walls))
       for (std::size_t k = 0; k < st.walls.size(); ++k)
         consider(table_.wall(k), m_any, "the lightest particle on wall " + st.walls[k].name);
+    if (best) best->set_by = values_and_places(set_by);
     return best;
+  }
+
+  // "stiffness = 2e+04 (scene.yaml:7:30), restitution = ... (...)" for the
+  // named parameters the scene gave, plus the override lists it has.
+  std::string values_and_places(const std::vector<std::string>& names) const {
+    std::string out;
+    for (const auto& n : names) {
+      if (!params_.given(n)) continue;
+      const SourceLocation at = params_.location(n);
+      out += (out.empty() ? "" : ", ") + n + " = " + number_text(params_.number(n)) + " (SI)" +
+             (at.known() ? " at " + at.str() : std::string());
+    }
+    for (const char* list : {"pairs", "walls"})
+      if (params_.given(list)) out += (out.empty() ? std::string() : ", ") + "or a value in `" + list + "`";
+    return out;
   }
 
  protected:

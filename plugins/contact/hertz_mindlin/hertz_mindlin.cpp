@@ -84,10 +84,13 @@ class HertzMindlin final : public ContactLaw<HertzMindlin, MaterialInput, Materi
       const double rho = st.species[a].density_collision, G = m.E / (2 * (1 + m.nu));
       const double t = M_PI * r * std::sqrt(rho / G) / (0.1631 * m.nu + 0.8766);
       if (!best || t < best->contact_time)
-        best = StepLimit{t, "the Rayleigh time of the smallest " + st.species[a].name +
-                                " particle (r = " + number_text(r) + " m, E = " + number_text(m.E) +
-                                " Pa, nu = " + number_text(m.nu) + ")"};
+        best =
+            StepLimit{t,
+                      "the Rayleigh time of the smallest " + st.species[a].name + " particle (r = " + number_text(r) +
+                          " m, E = " + number_text(m.E) + " Pa, nu = " + number_text(m.nu) + ")",
+                      ""};
     }
+    if (best) best->set_by = values_and_places({"young_modulus", "poisson_ratio"});
     return best;
   }
 

@@ -114,7 +114,8 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
         [](const Law& l, double m) {
           return "m_eff = " + number_text(m) + " kg, k_n = " + number_text(l.kn) + " N/m, k_t = " + number_text(l.kt) +
                  " N/m";
-        });
+        },
+        {"stiffness", "tangential_stiffness", "restitution"});
   }
 
   // The force law per contact (called by the shared loop).

@@ -87,7 +87,8 @@ class WaltonBraun final : public ContactLaw<WaltonBraun, WaltonBraunInput, Coeff
         [](const Coefficients& c, double m) {
           return "m* = " + number_text(m) + " kg, k_2 = " + number_text(c.k2) + " N/m, k_t = " + number_text(c.kt) +
                  " N/m";
-        });
+        },
+        {"loading_stiffness", "restitution", "tangential_stiffness"});
   }
 
   // The force law per contact (called by the shared loop).
