@@ -162,7 +162,10 @@ def cmd_snapshots(a):
             arrows = gas_arrows(f, n, a.vectors or "drag")
             if arrows is not None:
                 X, Z, U, W = arrows
-                ax.quiver(X * mm, Z * mm, U, W, color="k", width=0.003, zorder=3)
+                # (a field that is zero everywhere, the drag at t = 0, has no
+                # length scale: matplotlib's autoscale would divide by zero)
+                if np.any(np.hypot(U, W) > 0):
+                    ax.quiver(X * mm, Z * mm, U, W, color="k", width=0.003, zorder=3)
             elif a.vectors:
                 print(f"render.py: {path}: no gas field '{a.vectors}' (3 components per cell) with snapshot {n}: "
                       "particles only", file=sys.stderr)
