@@ -528,7 +528,7 @@ class RawChecks {
   std::string message_problem(std::uint64_t type, std::uint64_t data, std::uint64_t size) {
     std::uint64_t b0 = 0, b1 = 0, b3 = 0, n = 0;
     if (size < 4 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 3, 1, b3))
-      return type == 0x03 || type == 0x05 || type == 0x08 ? "has a damaged object header message" : "";
+      return type == 0x03 || type == 0x05 || type == 0x08 || type == 0x0C ? "has a damaged object header message" : "";
     if (type == 0x03) {  // datatype: class and version, bit fields, size; fixed or floating point, or a string
       static const char* const kClasses[] = {"integer",     "floating-point",  "time",     "fixed-length string",
                                              "bitfield",    "opaque",          "compound", "reference",
@@ -551,6 +551,36 @@ class RawChecks {
     } else if (type == 0x08) {  // layout, version 3: compact (a size and the values), contiguous or chunked
       if (b0 != 3 || b1 > 2 || (b1 == 0 && (!raw_.uint(data + 2, 2, n) || n > size - 4)))
         return "has a storage layout the writer never writes";
+    } else if (type == 0x0C) {
+      // attribute: version, the sizes of its name, datatype and dataspace,
+      // then each (padded to 8 bytes in version 1; version 3 adds a byte):
+      // HDF5 copies the name by its stored size (found by
+      // tests/fuzz/checkpoint_fuzzer: a heap-buffer-overflow in H5Aexists)
+      std::uint64_t name = 0, type_bytes = 0, space_bytes = 0;
+      const std::uint64_t head = b0 == 3 ? 9 : 8;
+      auto padded = [&](std::uint64_t k) { return b0 == 1 ? (k + 7) / 8 * 8 : k; };
+      if (b0 < 1 || b0 > 3 || size < head || !raw_.uint(data + 2, 2, name) || !raw_.uint(data + 4, 2, type_bytes) ||
+          !raw_.uint(data + 6, 2, space_bytes) || name == 0 ||
+          padded(name) + padded(type_bytes) + padded(space_bytes) > size - head)
+        return "has a damaged attribute (its name, type and shape do not fit in it)";
+      // and its values, element size times elements, which HDF5 copies out
+      // of the message as the type and the shape say
+      const std::uint64_t type_at = data + head + padded(name), space_at = type_at + padded(type_bytes);
+      const std::uint64_t left = size - head - padded(name) - padded(type_bytes) - padded(space_bytes);
+      std::uint64_t element = 0, sv = 0, rank = 0, kind = 0, count = 1;
+      if (type_bytes < 8 || space_bytes < 4 || !raw_.uint(type_at + 4, 4, element) || !raw_.uint(space_at, 1, sv) ||
+          !raw_.uint(space_at + 1, 1, rank) || (sv != 1 && sv != 2) || rank > 32)
+        return "has a damaged attribute (its type or shape)";
+      if (sv == 2 && raw_.uint(space_at + 3, 1, kind) && kind == 2) count = 0;  // (a null dataspace)
+      const std::uint64_t dims_at = space_at + (sv == 1 ? 8 : 4);
+      if (dims_at + rank * len_ > space_at + space_bytes) return "has a damaged attribute (its shape)";
+      for (std::uint64_t d = 0; d < rank && count > 0; ++d) {
+        std::uint64_t extent = 0;
+        if (!raw_.uint(dims_at + d * len_, len_, extent)) return "has a damaged attribute (its shape)";
+        count = extent != 0 && count > UINT64_MAX / extent ? UINT64_MAX : count * extent;
+      }
+      if (count > 0 && (element == 0 || count > left / element))
+        return "has a damaged attribute (its values do not fit in it)";
     }
     return {};
   }
