@@ -394,14 +394,16 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     points.push_back(std::move(p));
   }
 
-  // Every point validated before anything runs (and its shaking learnt).
+  // Every point validated before anything runs (and its shaking learnt):
+  // the scene read once, each point a copy with its values set.
+  const Scenario base = load_scenario(scene);
   for (auto& p : points) {
     Registry reg;
     PluginLoader loader(reg);
     for (const auto& d : context.plugin_paths) loader.add_search_dir(d);
     for (const auto& d : context.config.plugin_paths) loader.add_search_dir(d);
     loader.allow_scene_plugins(allow_scene_plugins);
-    Scenario sc = load_scenario(scene);
+    Scenario sc = base;
     for (std::size_t k = 0; k < axes.size(); ++k) set_scenario_value(sc, p.assignments[k], "--vary " + axes[k].key);
     try {
       ResolvedScenario r = resolve_scenario(sc, reg, loader);
