@@ -19,21 +19,63 @@ void NeighborList::request_relative(double fraction) {
   fraction_ = std::max(fraction_, fraction);
 }
 
+// The list stays complete while every pair's displacements since the build
+// differ by at most the skin: a pair missing from it was r_i + r_j + skin
+// apart, so |x_ij(t)| >= r_i + r_j + skin - |dx_i - dx_j|. For any vector u,
+// |dx_i - dx_j| <= |dx_i - u| + |dx_j - u|, so it suffices that one u puts
+// every dx_i within skin/2 of it. Two are tried: u = 0 (each particle moved
+// less than skin/2: the classic rule) and u = the centre of the box around
+// all dx_i. The second keeps the list while the bed moves as a whole (with
+// the vibrating floor, falling after a throw), where the classic rule
+// rebuilds every ~10 steps for motion that changes no distance (measured on
+// the reference bed: at the classic rule's rebuilds the dx_i lay within 0.22
+// to 0.5 skin of the centre). Min, max and the maxima are exact in any order,
+// so the decision is the same at every thread count.
 bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   const std::size_t n = p.size();
   if (x_at_build_.size() != n || builds_ == 0) return true;
+  if (n == 0) return false;
   const double limit2 = 0.25 * skin_ * skin_;
   const Vec3* x = p.position();
   const Vec3* x0 = x_at_build_.data();
   const int threads = blocks_wanted_, nb = n >= 4096 ? threads : 1;
-  std::vector<char> moved(static_cast<std::size_t>(nb), 0);
+  struct Part {
+    double max2 = 0;
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  };
+  std::vector<Part> part(static_cast<std::size_t>(nb));
   parallel_blocks(nb, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, nb, b);
-    bool m = false;
-    for (std::size_t i = lo; i < hi; ++i) m |= (x[i] - x0[i]).squaredNorm() > limit2;  // no branch: vectorises
-    moved[static_cast<std::size_t>(b)] = m;
+    double m = 0, l0 = x[lo][0] - x0[lo][0], l1 = x[lo][1] - x0[lo][1], l2 = x[lo][2] - x0[lo][2];
+    double h0 = l0, h1 = l1, h2 = l2;
+    for (std::size_t i = lo; i < hi; ++i) {  // no branch: vectorises
+      const double d0 = x[i][0] - x0[i][0], d1 = x[i][1] - x0[i][1], d2 = x[i][2] - x0[i][2];
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2);
+      l0 = std::min(l0, d0), l1 = std::min(l1, d1), l2 = std::min(l2, d2);
+      h0 = std::max(h0, d0), h1 = std::max(h1, d1), h2 = std::max(h2, d2);
+    }
+    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0, h1, h2}};
   });
-  return std::find(moved.begin(), moved.end(), 1) != moved.end();
+  Part all = part[0];
+  for (const Part& q : part) {
+    all.max2 = std::max(all.max2, q.max2);
+    for (int d = 0; d < 3; ++d) all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
+  }
+  if (!(all.max2 > limit2)) return false;  // every particle within skin/2 of where it was built
+  const double c0 = 0.5 * (all.lo[0] + all.hi[0]), c1 = 0.5 * (all.lo[1] + all.hi[1]),
+               c2 = 0.5 * (all.lo[2] + all.hi[2]);
+  if (!std::isfinite(c0 + c1 + c2)) return true;  // a particle flew off to infinity: rebuild, as before
+  std::vector<double> far(static_cast<std::size_t>(nb), 0);
+  parallel_blocks(nb, threads, [&](int b) {
+    const auto [lo, hi] = block_range(n, nb, b);
+    double m = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double d0 = x[i][0] - x0[i][0] - c0, d1 = x[i][1] - x0[i][1] - c1, d2 = x[i][2] - x0[i][2] - c2;
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2);
+    }
+    far[static_cast<std::size_t>(b)] = m;
+  });
+  return *std::max_element(far.begin(), far.end()) > limit2;
 }
 
 // The linked-cell grid over the particles' bounding box: cells at least as

@@ -1,3 +1,5 @@
+#include <cmath>
+#include <iostream>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -48,7 +50,7 @@ TEST(Neighbors, LinkedCellsFindExactlyThePairsWithinTheCutOffForPolydisperseRadi
   }
 }
 
-TEST(Neighbors, RebuildWhenAnyParticleMovedMoreThanHalfTheSkin) {
+TEST(Neighbors, RebuildWhenTwoParticlesCouldHaveClosedTheSkin) {
   ParticleArrays p;
   random_particles(p, 100, 1e-3, 4);
   NeighborList nl;
@@ -56,13 +58,115 @@ TEST(Neighbors, RebuildWhenAnyParticleMovedMoreThanHalfTheSkin) {
   EXPECT_TRUE(nl.needs_rebuild(p));
   nl.build(p);
   EXPECT_FALSE(nl.needs_rebuild(p));
-  p.position()[37].x() += 9.9e-6;
+  // One particle alone may move up to the whole skin: every other stayed, so
+  // no pair's distance changed by more than the skin.
+  p.position()[37].x() += 19.9e-6;
   EXPECT_FALSE(nl.needs_rebuild(p));
-  p.position()[37].x() += 0.2e-6;
-  EXPECT_TRUE(nl.needs_rebuild(p));
+  // Two moving apart along x by more than the skin between them: a missing
+  // pair of theirs could have closed its gap.
+  p.position()[37].x() -= 9.9e-6;  // +10.0 um
+  p.position()[12].x() -= 9.9e-6;
+  EXPECT_FALSE(nl.needs_rebuild(p));  // 19.9 um apart in displacement
+  p.position()[12].x() -= 0.2e-6;
+  EXPECT_TRUE(nl.needs_rebuild(p));  // 20.1 um
   nl.build(p);
   p.resize(101);
   EXPECT_TRUE(nl.needs_rebuild(p));  // a particle was added
+}
+
+TEST(Neighbors, AWholeBedMovingTogetherKeepsItsList) {
+  // The bed riding on the vibrating floor: every particle moved by the same
+  // 3 mm (150 skins), so no distance changed and the list is still exact.
+  ParticleArrays p;
+  random_particles(p, 2000, 2e-3, 5);
+  NeighborList nl;
+  nl.request(20e-6);
+  nl.build(p);
+  const auto built = brute(p, 20e-6);
+  for (std::size_t i = 0; i < p.size(); ++i) p.position()[i] += Vec3(0.4e-3, -0.1e-3, 3e-3);
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  EXPECT_EQ(brute(p, 20e-6), built);
+}
+
+TEST(Neighbors, WhileNoRebuildIsAskedForEveryTouchingPairIsInTheList) {
+  // A drift, a compression and a random jitter a step, the list rebuilt only
+  // when needs_rebuild says so: at every step each pair that touches
+  // (closer than r_i + r_j) must be in the list. Far fewer rebuilds than the
+  // rule "any particle moved skin/2" would make.
+  ParticleArrays p;
+  random_particles(p, 1500, 1.5e-3, 6);
+  for (std::size_t i = 0; i < p.size(); ++i) p.radius()[i] *= 0.5;  // room to move
+  NeighborList nl;
+  nl.request(20e-6);
+  nl.build(p);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> jitter(0, 0.4e-6);
+  std::vector<Vec3> at_build(p.position(), p.position() + p.size());
+  int rebuilds = 0, classic = 0;
+  for (int step = 0; step < 400; ++step) {
+    const double squeeze = 1 - 4e-4 * std::sin(0.05 * step);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      Vec3& x = p.position()[i];
+      x = Vec3(x.x(), x.y(), x.z() * squeeze) + Vec3(0.3e-6, 0, -1.2e-6) + Vec3(jitter(rng), jitter(rng), jitter(rng));
+    }
+    // The classic rule, followed on its own: it would rebuild (and restart
+    // its count) when some particle moved 10 um from its last build.
+    bool moved_half = false;
+    for (std::size_t i = 0; i < p.size(); ++i) moved_half |= (p.position()[i] - at_build[i]).norm() > 10e-6;
+    if (moved_half) {
+      ++classic;
+      at_build.assign(p.position(), p.position() + p.size());
+    }
+    if (nl.needs_rebuild(p)) {
+      nl.build(p);
+      ++rebuilds;
+      continue;
+    }
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
+    for (const auto& pair : brute(p, 0)) ASSERT_TRUE(listed.count(pair)) << "step " << step;
+  }
+  std::cout << "rebuilds " << rebuilds << ", the classic rule " << classic << "\n";
+  EXPECT_GT(rebuilds, 3);  // the jitter and the squeeze do use up the skin
+  EXPECT_LT(rebuilds * 3, classic);
+}
+
+TEST(Neighbors, ALatticeJustOutsideTheCutOffNeverMissesAContact) {
+  // Neighbours 1.02 skins beyond the cut-off, shaken by a random walk of
+  // 1 um a step per axis on top of a common drift: many pairs come within
+  // touching distance soon after a rebuild would be due. At every step
+  // without a rebuild, every touching pair must be in the list (a rule that
+  // allowed twice the displacement misses some within a few steps).
+  const double skin = 20e-6, R = 50e-6, a = 2 * R + 1.02 * skin;
+  ParticleArrays p;
+  p.resize(1000);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    p.radius()[i] = R;
+  }
+  NeighborList nl;
+  nl.request(skin);
+  nl.build(p);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> jitter(0, 1e-6);
+  int rebuilds = 0;
+  std::size_t touching = 0;
+  for (int step = 0; step < 300; ++step) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.position()[i] += Vec3(jitter(rng), jitter(rng), jitter(rng) - 2e-6);
+    if (nl.needs_rebuild(p)) {
+      nl.build(p);
+      ++rebuilds;
+      continue;
+    }
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
+    for (const auto& pair : brute(p, 0)) {
+      ASSERT_TRUE(listed.count(pair)) << "step " << step;
+      ++touching;
+    }
+  }
+  EXPECT_GT(rebuilds, 10);
+  EXPECT_GT(touching, 0u);  // the test did see contacts form between rebuilds
 }
 
 TEST(Neighbors, SparseCloudDoesNotExplodeTheCellGrid) {

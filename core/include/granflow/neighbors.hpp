@@ -1,8 +1,9 @@
 // Neighbour search: linked cells build a Verlet list of candidate pairs with a
-// skin, rebuilt when any particle has moved more than half the skin since the
-// last build. With the cut-off r_i + r_j + skin per pair the rule is exact for
-// polydisperse radii: a pair missing from the list was at least r_i + r_j +
-// skin apart, and neither particle has moved skin/2 since, so they do not touch.
+// skin. The cut-off is r_i + r_j + skin per pair, so a pair missing from the
+// list was at least r_i + r_j + skin apart; the list is rebuilt before any
+// two particles' displacements since the build can differ by more than the
+// skin (every displacement within skin/2 of zero, or of their common centre:
+// needs_rebuild), so no missing pair can touch. Exact for polydisperse radii.
 //
 // The list is a half list (each pair once, i < j in array order), grouped by
 // i in ascending order and j ascending within i, built in a fixed order
@@ -42,8 +43,9 @@ class NeighborList {
   void set_blocks(int blocks) { blocks_wanted_ = blocks < 1 ? 1 : blocks; }
   int blocks_wanted() const { return blocks_wanted_; }
 
-  // True when some particle has moved more than skin/2 since the last build
-  // (or the particle count changed, or there has been no build).
+  // True when the displacements since the last build no longer fit in a
+  // ball of radius skin/2 around zero or around their common centre (or the
+  // particle count changed, or there has been no build).
   bool needs_rebuild(const ParticleArrays& p) const;
   // A stable order of the particles by cell (z, then y, then x), for
   // reordering them so that neighbours are close in memory.
