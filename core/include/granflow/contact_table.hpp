@@ -177,15 +177,21 @@ class ContactLaw : public Component {
 
   static StageMask stages() { return bit(Stage::setup) | bit(Stage::force); }
 
-  void run(Stage stage, RunContext& ctx) override {
+  void run(Stage stage, RunContext& ctx) override { run_with<Law>(stage, ctx); }
+
+  // The setup and the loops with the coefficients of `Kernel` (Law itself,
+  // or, for a law that chooses a variant by a parameter, another class with
+  // the same static coefficients() on this law's table and its own kMemory).
+  template <class Kernel>
+  void run_with(Stage stage, RunContext& ctx) {
     State& st = ctx.state;
     if (stage == Stage::setup) {
-      request_neighbors(st, params_, kSpringWidth + memory_of<Law>());
+      request_neighbors(st, params_, kSpringWidth + memory_of<Kernel>());
       return;
     }
     if (!table_.walls_resolved(st.walls)) table_.resolve_walls(st.walls);
-    apply_pair_contacts<Law>(st, ctx.dt, table_, scratch_);
-    apply_wall_contacts<Law>(st, ctx.dt, table_, scratch_);
+    apply_pair_contacts<Kernel>(st, ctx.dt, table_, scratch_);
+    apply_wall_contacts<Kernel>(st, ctx.dt, table_, scratch_);
   }
 
   // For step_limit: the shortest contact time(coef, m*) over the species

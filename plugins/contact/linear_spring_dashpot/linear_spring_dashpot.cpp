@@ -23,6 +23,20 @@
 // k_t, it is derived so that the tangential and normal contact durations match:
 //     k_t = (2/7) k_n (pi^2 + ln^2 b0) / (pi^2 + ln^2 e)          (SPEC §2)
 // Walls: the same with m_eff = m_i, the wall's velocity in v, r_j = 0.
+//
+// The normal dashpot's velocity (`dashpot`). Both integrators evaluate forces
+// with the velocity half a step behind the positions (velocity Verlet's
+// v_{n+1/2}; symplectic Euler's v_n, which its drift uses as a midpoint):
+// the dashpot lags, and the restitution error is first order in dt
+// (tests/verification/contact_order_test.cpp: e = 0.2 comes out 1.6% low at
+// t_c/100, 3.2% at t_c/50). `dashpot: extrapolated` uses instead
+//     v_n(t) ~ 1.5 v_n(t - dt/2) - 0.5 v_n(t - 3dt/2)
+// from the contact's previous step (kept per contact; the first step of a
+// contact uses v_n as it is), which makes the normal restitution second
+// order (measured: the error falls 4x per halving of dt, and no longer
+// depends on where in a step the contact begins). The tangential dashpot
+// still sees the lagging velocity (the shared loop's spring needs v_t at the
+// half step); with b0 < 1 the tangential restitution stays first order.
 // Masses are the collisional masses (SPEC §6). The loop over contacts, the
 // tangential history and the Coulomb truncation are granflow/contact_loop.hpp.
 #include <algorithm>
@@ -92,11 +106,41 @@ LawInput read(const Parameters& p, const LawInput& base) {
   return in;
 }
 
+// The normal force with the dashpot on the extrapolated velocity; memory:
+// the previous step's v_n and a flag that there was one.
+struct ExtrapolatedDashpot {
+  static constexpr int kMemory = 2;
+  static ContactCoefficients coefficients(const Law& l, const ContactKinematics& c, ContactMemory<2>& m) {
+    const double sm = std::sqrt(c.m_eff);
+    const double vn = m.value[1] > 0 ? 1.5 * c.vn - 0.5 * m.value[0] : c.vn;
+    m.value[0] = c.vn;
+    m.value[1] = 1;
+    return {l.kn * c.delta - l.cn * sm * vn, l.kt, l.ct * sm, l.mu};
+  }
+};
+
 class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInput, Law> {
  public:
-  static ParamSchema schema() { return parameters().component_schema(); }
+  static ParamSchema schema() {
+    ParamSchema s = parameters().component_schema();
+    s.enumeration("dashpot", {"half_step", "extrapolated"})
+        .default_string("half_step")
+        .describe(
+            "the normal dashpot's velocity: half_step (the integrator's, half a step behind; first order in dt, as "
+            "the peer codes) or extrapolated from the contact's last two steps (second order; 2 more values per "
+            "contact)");
+    return s;
+  }
 
-  LinearSpringDashpot(const Parameters& p, const BuildContext& b) : ContactLaw(p, b.species, read, make_law) {}
+  LinearSpringDashpot(const Parameters& p, const BuildContext& b)
+      : ContactLaw(p, b.species, read, make_law), extrapolated_(p.string("dashpot") == "extrapolated") {}
+
+  void run(Stage stage, RunContext& ctx) override {
+    if (extrapolated_)
+      run_with<ExtrapolatedDashpot>(stage, ctx);
+    else
+      run_with<LinearSpringDashpot>(stage, ctx);
+  }
 
   // Shortest contact time over species pairs and walls with the lightest
   // particles: t_n = pi sqrt(m / (k_n - eta_n^2 / 4m)) = sqrt(m / k_n) sqrt(pi^2 + ln^2 e),
@@ -123,6 +167,9 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot, LawInpu
     const double sm = std::sqrt(c.m_eff);
     return {l.kn * c.delta - l.cn * sm * c.vn, l.kt, l.ct * sm, l.mu};
   }
+
+ private:
+  bool extrapolated_;
 };
 
 }  // namespace
