@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -70,6 +71,29 @@ inline std::string read_file(const fs::path& p) {
 
 // A simulation built from scenario text through the whole path a user takes
 // (plugins found by name, every block validated). Test plugins are on the path.
+// The cells of a CSV file, row by row (quoted cells unquoted; a quote
+// inside a quoted cell is not needed by what the tests read).
+inline std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
+  std::ifstream f(file);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> cells;
+    std::string cur;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.push_back(cur), cur.clear();
+      else
+        cur += c;
+    }
+    cells.push_back(cur);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 struct Built {
   granflow::Registry registry;
   std::unique_ptr<granflow::PluginLoader> loader;

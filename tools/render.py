@@ -24,6 +24,12 @@
         attribute (its provenance; Gamma = A (2 pi f)^2 / g when the scene
         gives the amplitude); the outcome from RUN_DIR/segregation.txt, or
         the last row of the heavy_position series.
+    render.py study STUDY_DIR [--error COLUMN] [--out FILE]
+        a study's error against cost (granflow study): wall time against
+        the RMS difference of the mixing index from point 0 (or --error,
+        a column of STUDY_DIR/study.csv), log axes, the Pareto front joined
+        and marked, each point labelled with its settings; point 0 (error
+        0) drawn at the bottom edge. Default STUDY_DIR/study.png.
 
 Pictures go to RUN_DIR/pictures/ (phase: the first RUN_DIR's parent folder,
 phase.png) unless --out says otherwise; each path written is printed.
@@ -346,6 +352,50 @@ def cmd_phase(a):
     print(target)
 
 
+def cmd_study(a):
+    table = os.path.join(a.study_dir, "study.csv")
+    if not os.path.exists(table):
+        raise Failure(f"{table}: no such file (run `granflow study` first)")
+    with open(table, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise Failure(f"{table}: no points")
+    if a.error not in rows[0]:
+        raise Failure(f"{table}: no column {a.error!r} (columns: {', '.join(rows[0])})")
+    axes = list(rows[0])[1:list(rows[0]).index("status")]
+    pts = []
+    for r in rows:
+        try:
+            cost, err = float(r["wall_s"]), float(r[a.error])
+        except ValueError:
+            continue  # a point that did not finish
+        label = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in axes)
+        pts.append((cost, err, r["pareto"] == "yes", label, r.get("same_outcome", "")))
+    if not pts:
+        raise Failure(f"{table}: no finished point with a {a.error}")
+    positive = [e for _, e, _, _, _ in pts if e > 0]
+    floor = min(positive) / 3 if positive else 1e-6
+    fig, ax = plt.subplots(figsize=(7, 4.8), dpi=a.dpi)
+    front = sorted((c, max(e, floor)) for c, e, on, _, _ in pts if on)
+    if front:
+        ax.plot([c for c, _ in front], [e for _, e in front], "-", color="#d62728", lw=1.5, label="Pareto front")
+    for cost, err, on, label, same in pts:
+        marker = "o" if same != "no" else "x"
+        ax.scatter([cost], [max(err, floor)], marker=marker, s=60, color="#d62728" if on else "#7f7f7f", zorder=3)
+        ax.annotate(label, (cost, max(err, floor)), textcoords="offset points", xytext=(5, 5), fontsize=7)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel(f"{a.error} against point 0 (point 0 drawn at {floor:.2g})")
+    ax.set_title("error against cost (x: final outcome differs from point 0)", fontsize=10)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    target = a.out or os.path.join(a.study_dir, "study.png")
+    fig.savefig(target)
+    plt.close(fig)
+    print(target)
+
+
 def main(argv):
     p = argparse.ArgumentParser(prog="render.py", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -367,9 +417,13 @@ def main(argv):
     ph = sub.add_parser("phase", parents=[common], help="Gamma against frequency, a marker per outcome")
     ph.add_argument("run_dirs", nargs="+")
     ph.add_argument("--out", help="PNG file (default: phase.png beside the first RUN_DIR)")
+    st = sub.add_parser("study", parents=[common], help="a study's error against cost, Pareto front marked")
+    st.add_argument("study_dir")
+    st.add_argument("--error", default="mixing_rms", help="the error column of study.csv (default mixing_rms)")
+    st.add_argument("--out", help="PNG file (default STUDY_DIR/study.png)")
     a = p.parse_args(argv)
     try:
-        {"snapshots": cmd_snapshots, "mixing": cmd_mixing, "phase": cmd_phase}[a.command](a)
+        {"snapshots": cmd_snapshots, "mixing": cmd_mixing, "phase": cmd_phase, "study": cmd_study}[a.command](a)
     except Failure as e:
         print(f"render.py: error: {e}", file=sys.stderr)
         return 1

@@ -1,4 +1,4 @@
-// granflow command line: run, validate, sweep, describe, plugins, reference.
+// granflow command line: run, validate, sweep, study, describe, plugins, reference.
 // Every user error ends in one line "granflow: error: ..." and a non-zero exit.
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +14,7 @@
 #include "granflow/simulation.hpp"
 #include "granflow/user_config.hpp"
 #include "granflow/version.hpp"
+#include "study.hpp"
 #include "sweep.hpp"
 
 namespace fs = std::filesystem;
@@ -46,6 +47,14 @@ commands:
                      (outcome, time to form, mixing index, wall time, particle-steps/s
                      per run) and, for shaken scenes that classify segregation,
                      DIR/phase_diagram.svg (Gamma against frequency)
+  study FILE --vary KEY=V1,V2,... [--vary ...] [sweep's options]
+                     a sweep of numerical settings (default DIR runs/study-<scene>),
+                     each point's cost and its error against point 0 (every --vary
+                     at its FIRST value: list each axis from most to least
+                     accurate): largest overlap, kinetic energy, mixing index and
+                     mean heights over time (RMS differences), the final outcome.
+                     Writes DIR/study.csv, DIR/study.md and DIR/study.svg (error
+                     against wall time, Pareto front marked)
   describe NAME      parameters of a component type, or of a section
                      (simulation, species, plugins, components)
   plugins            list the plugins found, their versions and components
@@ -279,6 +288,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(rest, false);
     if (cmd == "validate") return cmd_run(rest, true);
     if (cmd == "sweep") return cmd_sweep(rest, SweepContext{g_plugin_paths, g_config});
+    if (cmd == "study") return cmd_study(rest, SweepContext{g_plugin_paths, g_config});
     if (cmd == "describe") return cmd_describe(rest);
     if (cmd == "plugins") return cmd_plugins(rest);
     if (cmd == "reference") return cmd_reference(rest);
@@ -287,7 +297,8 @@ int main(int argc, char** argv) {
                 << ")\n";
       return 0;
     }
-    std::string hint = did_you_mean(cmd, {"run", "validate", "sweep", "describe", "plugins", "reference", "version"});
+    std::string hint =
+        did_you_mean(cmd, {"run", "validate", "sweep", "study", "describe", "plugins", "reference", "version"});
     throw Usage("unknown command '" + cmd + "'" + (hint.empty() ? "" : "; " + hint));
   } catch (const Usage& e) {
     std::cerr << "granflow: " << e.what() << "\n"

@@ -11,6 +11,7 @@
 
 #include "test_support.hpp"
 
+using gftest::csv_rows;
 using gftest::run_cli;
 using gftest::TempDir;
 namespace fs = std::filesystem;
@@ -54,27 +55,6 @@ double final_height(const fs::path& run) {
   for (std::size_t k = 0; k < names.size() && k < cells.size(); ++k)
     if (names[k] == "mean_z_glass") return std::stod(cells[k]);
   return NAN;
-}
-
-std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
-  std::ifstream f(file);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(f, line);) {
-    std::vector<std::string> cells;
-    std::string cur;
-    bool quoted = false;
-    for (char c : line) {
-      if (c == '"')
-        quoted = !quoted;
-      else if (c == ',' && !quoted)
-        cells.push_back(cur), cur.clear();
-      else
-        cur += c;
-    }
-    cells.push_back(cur);
-    rows.push_back(cells);
-  }
-  return rows;
 }
 
 fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }
