@@ -30,6 +30,15 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const ParticleArrays& p,
     }
   return s;
 }
+// The touching pairs (closer than r_i + r_j) the list lacks, and how many touch.
+std::pair<std::size_t, std::size_t> missing_touching_pairs(const NeighborList& nl, const ParticleArrays& p) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+  for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
+  const auto touching = brute(p, 0);
+  std::size_t missing = 0;
+  for (const auto& pair : touching) missing += listed.count(pair) == 0;
+  return {missing, touching.size()};
+}
 }  // namespace
 
 TEST(Neighbors, LinkedCellsFindExactlyThePairsWithinTheCutOffForPolydisperseRadii) {
@@ -122,9 +131,7 @@ TEST(Neighbors, WhileNoRebuildIsAskedForEveryTouchingPairIsInTheList) {
       ++rebuilds;
       continue;
     }
-    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
-    for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
-    for (const auto& pair : brute(p, 0)) ASSERT_TRUE(listed.count(pair)) << "step " << step;
+    ASSERT_EQ(missing_touching_pairs(nl, p).first, 0u) << "step " << step;
   }
   std::cout << "rebuilds " << rebuilds << ", the classic rule " << classic << "\n";
   EXPECT_GT(rebuilds, 3);  // the jitter and the squeeze do use up the skin
@@ -158,12 +165,9 @@ TEST(Neighbors, ALatticeJustOutsideTheCutOffNeverMissesAContact) {
       ++rebuilds;
       continue;
     }
-    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
-    for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
-    for (const auto& pair : brute(p, 0)) {
-      ASSERT_TRUE(listed.count(pair)) << "step " << step;
-      ++touching;
-    }
+    const auto [missing, touch] = missing_touching_pairs(nl, p);
+    ASSERT_EQ(missing, 0u) << "step " << step;
+    touching += touch;
   }
   EXPECT_GT(rebuilds, 10);
   EXPECT_GT(touching, 0u);  // the test did see contacts form between rebuilds
