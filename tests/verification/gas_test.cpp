@@ -609,7 +609,7 @@ TEST(GasSolver, CellsSmallerThanAParticleAreWarnedAbout) {
   gftest::TempDir d;
   d.write(
       "scene.yaml",
-      "simulation: {time_step: 1e-5 s, end_time: 2.4e-4 s, output: out}\n"
+      "simulation: {time_step: 5e-6 s, end_time: 1.2e-4 s, output: out}\n"  // (gas step within the viscous limit)
       "species: {glass: {density: 2525 kg/m^3}}\n"
       "components:\n"
       "  gravity: {type: gravity}\n"
@@ -649,4 +649,53 @@ TEST(GasSolver, PressureThatDoesNotConvergeIsARunErrorNamingStepCellAndChange) {
         "), above tolerance x p0 = 1e-05 Pa; raise max_iterations or the tolerance, or lower the gas step"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// The gas solver's explicit parts have limits of their own, beyond the
+// particle step (issue 15 item 4): the viscosity's diffusion limit
+// dt_gas <= 1 / (2 (4/3) mu/rho sum 1/h^2), known before the run (refused at
+// validation), and convection's Courant number |u| dt_gas / h <= 1, which
+// depends on the flow (checked after each gas step). On
+// air_55Hz_G11_small, every = 480 (Courant about 1.5) ran away to 419 m/s
+// in 0.2 s and every = 1200 to 7,000 m/s, stopped only by the watchdog's
+// overlap check, which blamed the contacts.
+TEST(GasSolver, AGasStepBeyondTheExplicitLimitsIsCaughtWithTheReason) {
+  auto scene = [](int every, double inflow) {
+    return "simulation: {time_step: 2.08e-6 s, end_time: 0.02 s}\n"
+           "species: {glass: {density: 2525 kg/m^3}}\n"
+           "components:\n"
+           "  gravity: {type: gravity}\n"
+           "  box: {type: box, hi: [0.66 mm, 0.66 mm, 6.6 mm]}\n"
+           "  gas: {type: compressible_gas, every: " +
+           std::to_string(every) +
+           ", lo: [0, 0, 0], hi: [0.66 mm, 0.66 mm, 6.6 mm], cells: [2, 1, 20]}\n"
+           "  inflow: {type: prescribed_inflow, wall: z_lo, superficial_velocity: " +
+           sci(inflow) +
+           " m/s}\n"
+           "  outflow: {type: prescribed_pressure, wall: z_hi, pressure: 1e5 Pa}\n"
+           "  integrator: {type: symplectic_euler}\n";
+  };
+  // Viscous limit for cells of 0.33 mm: 1 / (2 x 2e-5 x 2 / 0.33e-3^2) = 1.36e-3 s = 654 steps.
+  try {
+    gftest::build(scene(700, 0.1));
+    ADD_FAILURE() << "a gas step beyond the viscous limit was accepted";
+  } catch (const granflow::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("exceeds the limit of the explicit viscosity, 0.0013612"), std::string::npos) << m;
+    EXPECT_NE(m.find("Use every: 654 or fewer"), std::string::npos) << m;
+  }
+  // 3 m/s through 0.33 mm cells: Courant 0.23 at every = 12, 1.9 at every = 100.
+  auto ok = gftest::build(scene(12, 3));
+  ok->sim->advance(600);
+  std::string error;
+  try {
+    auto b = gftest::build(scene(100, 3));
+    b->sim->advance(600);
+  } catch (const granflow::RunError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("the Courant number reached 1.8"), std::string::npos) << error;
+  EXPECT_NE(error.find("at gas step 1 "), std::string::npos) << error;
+  EXPECT_NE(error.find("the explicit convection is unstable above 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("at most 52 particle steps"), std::string::npos) << error;
 }

@@ -131,7 +131,37 @@ class CompressibleGas final : public Component {
         (hi - lo).cwiseQuotient(Vec3(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])));
     lo_ = lo;
     hi_ = hi;
+    check_explicit_limit(p, b);
     build_faces();
+  }
+
+  // Viscosity is explicit: the gas step must stay within its diffusion
+  // limit, dt <= 1 / (2 nu sum_d 1/h_d^2) with nu = (4/3) mu / rho0 (the
+  // normal stress's grad(div u)/3 adds a third to the normal components'
+  // diffusion), over the grid's directions (x and z in 2D). Beyond it the gas
+  // velocity grows without bound within a few gas steps (measured on
+  // air_55Hz_G11_small: every = 1200, 2.3x the limit, reached 7,000 m/s by
+  // 0.04 s, and only the watchdog's overlap check stopped it, blaming the
+  // contacts). Refused here with the cause, before anything runs.
+  void check_explicit_limit(const Parameters& p, const BuildContext& b) const {
+    const double nu = 4.0 / 3.0 * mu_ / p.number("density");
+    double inv = 0;
+    for (int d = 0; d < 3; ++d)
+      if (d != 1 || spec_.dimensions == 3) inv += 1 / (spec_.spacing[d] * spec_.spacing[d]);
+    const double limit = 1 / (2 * nu * inv);
+    if (!(dt_ > limit)) return;
+    const auto most = static_cast<long long>(std::floor(limit / b.settings.time_step));
+    const std::string why =
+        "the gas step " + number_text(dt_) + " s (" + std::to_string(b.every) + " particle steps of " +
+        number_text(b.settings.time_step) + " s) exceeds the limit of the explicit viscosity, " + number_text(limit) +
+        " s = 1 / (2 nu sum 1/h^2) with nu = (4/3) viscosity / density = " + number_text(nu) + " m^2/s and cells of " +
+        number_text(spec_.spacing[0]) + " x " + number_text(spec_.spacing[2]) +
+        " m; beyond it the gas velocity grows without bound. Use every: " +
+        (most >= 1 ? std::to_string(most) + " or fewer" : std::string("1 with a smaller time_step")) +
+        ", or coarser cells";
+    // (`every` and `interval` are keys of every component, held by the core:
+    // the place given is the component's block)
+    throw InputError(p.block_location(), "component '" + instance_ + "' (compressible_gas): " + why, instance_);
   }
 
   void run(Stage stage, RunContext& ctx) override {
@@ -289,6 +319,7 @@ class CompressibleGas final : public Component {
       d_mom_[d] = dg.declare(instance_, std::string("momentum_") + "xyz"[d], "kg m/s",
                              "gas momentum, sum of alpha V eps rho u_c");
     d_speed_ = dg.declare(instance_, "max_speed", "m/s", "largest gas speed on a face");
+    d_courant_ = dg.declare(instance_, "courant", "", "largest |u| dt / h over the faces (stable below 1)");
     d_through_ = dg.declare(instance_, "mass_through_plates", "kg",
                             "gas mass that entered through porous plates since the start (out: negative)");
   }
@@ -349,6 +380,7 @@ class CompressibleGas final : public Component {
     dg.publish(d_lid_p_, time, nl ? pl / nl : 0.0);
     for (int d = 0; d < 3; ++d) dg.publish(d_mom_[d], time, mom[d]);
     dg.publish(d_speed_, time, speed);
+    dg.publish(d_courant_, time, courant_);
     dg.publish(d_through_, time, mass_through_plates_);
   }
 
@@ -614,8 +646,36 @@ class CompressibleGas final : public Component {
     merged_face_velocities(st);
     ++steps_;
     last_iterations_ = iter + 1;
+    check_courant(ctx);
     cell_outputs(st);
     publish(st, ctx.time);
+  }
+
+  // Convection is explicit first-order upwind: stable while the Courant
+  // number |u| dt / h stays below 1 on every face. Unlike the viscous limit
+  // it depends on the flow, so it is checked after every gas step; above 1
+  // the run stops naming the face, the speed and the gas step that would do.
+  void check_courant(const RunContext& ctx) {
+    if (!convection_) return;
+    double worst = 0;
+    std::size_t at = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const double c = std::fabs(u_[f]) * dt_ / spec_.spacing[faces_[f].d];
+      if (c > worst) worst = c, at = f;
+    }
+    courant_ = worst;
+    if (!(worst > 1)) return;
+    const double speed = std::fabs(u_[at]), h = spec_.spacing[faces_[at].d];
+    const auto most = static_cast<long long>(std::floor(h / speed / ctx.settings.time_step));
+    const char* axis[3] = {"x", "y", "z"};
+    throw RunError("gas solver '" + instance_ + "': the Courant number reached " + number_text(worst) +
+                   " at gas step " + std::to_string(steps_) + " (t = " + number_text(ctx.time) + " s): gas speed " +
+                   number_text(speed) + " m/s across a face normal to " + axis[faces_[at].d] + " with cells of " +
+                   number_text(h) + " m and a gas step of " + number_text(dt_) +
+                   " s; the explicit convection is unstable above 1. Lower the gas step (the component's `every`, "
+                   "at most " +
+                   std::to_string(std::max<long long>(most, 1)) +
+                   " particle steps at this speed; less if the flow gets faster), or use coarser cells");
   }
 
   // One column's porous plate: the face from the plate to the open cell.
@@ -845,6 +905,8 @@ class CompressibleGas final : public Component {
   bool analysed_ = false, mass_initialised_ = false;
   std::int64_t steps_ = 0;
   int last_iterations_ = 0;
+  double courant_ = 0;
+  Diagnostics::Handle d_courant_ = 0;
   Diagnostics::Handle d_mass_ = 0, d_iter_ = 0, d_floor_p_ = 0, d_lid_p_ = 0, d_mom_[3] = {0, 0, 0}, d_speed_ = 0,
                       d_through_ = 0;
 };

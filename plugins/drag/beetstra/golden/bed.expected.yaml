@@ -157,6 +157,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: .nan
       watchdog.max_overlap: .nan
@@ -309,6 +310,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: 5.1298654876294408e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -461,6 +463,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7279493200026515e-10
       gas.max_speed: 3.4719180241769443e-01
+      gas.courant: 1.7359590120884717e-02
       gas.mass_through_plates: 7.8152315003700976e-16
       watchdog.kinetic_energy: 3.1843574274113049e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -613,6 +616,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7282174881056675e-10
       gas.max_speed: 3.5480324447992373e-01
+      gas.courant: 1.7740162223996183e-02
       gas.mass_through_plates: 7.8625645574421308e-16
       watchdog.kinetic_energy: 2.7677641496302500e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -765,6 +769,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7281889196265327e-10
       gas.max_speed: 3.5985338194688199e-01
+      gas.courant: 1.7992669097344097e-02
       gas.mass_through_plates: 7.9948647668737559e-16
       watchdog.kinetic_energy: 2.7612593765558439e-11
       watchdog.max_overlap: 0.0000000000000000e+00

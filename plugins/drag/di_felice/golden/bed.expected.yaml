@@ -157,6 +157,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: .nan
       watchdog.max_overlap: .nan
@@ -309,6 +310,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: 5.1299345134172731e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -461,6 +463,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7279914049012794e-10
       gas.max_speed: 3.4301956668926131e-01
+      gas.courant: 1.7150978334463066e-02
       gas.mass_through_plates: 6.9133784578879415e-16
       watchdog.kinetic_energy: 3.1738954153859105e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -613,6 +616,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7283028840442905e-10
       gas.max_speed: 3.5016024085702685e-01
+      gas.courant: 1.7508012042851340e-02
       gas.mass_through_plates: 6.9775347921778457e-16
       watchdog.kinetic_energy: 2.7731380426981138e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -765,6 +769,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7282725906399047e-10
       gas.max_speed: 3.5561562475749331e-01
+      gas.courant: 1.7780781237874663e-02
       gas.mass_through_plates: 7.1011356306397615e-16
       watchdog.kinetic_energy: 2.7671974779118471e-11
       watchdog.max_overlap: 0.0000000000000000e+00

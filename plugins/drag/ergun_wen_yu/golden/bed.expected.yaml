@@ -157,6 +157,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: .nan
       watchdog.max_overlap: .nan
@@ -309,6 +310,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: 5.1299411031883459e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -461,6 +463,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7280027684972029e-10
       gas.max_speed: 3.4252382630843470e-01
+      gas.courant: 1.7126191315421733e-02
       gas.mass_through_plates: 6.5412591544676209e-16
       watchdog.kinetic_energy: 3.1745733107486032e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -613,6 +616,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7283265910390107e-10
       gas.max_speed: 3.4906366369009395e-01
+      gas.courant: 1.7453183184504697e-02
       gas.mass_through_plates: 6.6009471885394523e-16
       watchdog.kinetic_energy: 2.7739043153644792e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -765,6 +769,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7283077430096649e-10
       gas.max_speed: 3.5414357013390096e-01
+      gas.courant: 1.7707178506695044e-02
       gas.mass_through_plates: 6.7153151172108842e-16
       watchdog.kinetic_energy: 2.8088505582557207e-11
       watchdog.max_overlap: 0.0000000000000000e+00

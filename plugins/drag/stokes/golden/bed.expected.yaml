@@ -157,6 +157,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: .nan
       watchdog.max_overlap: .nan
@@ -309,6 +310,7 @@ snapshots:
       gas.momentum_y: .nan
       gas.momentum_z: .nan
       gas.max_speed: .nan
+      gas.courant: .nan
       gas.mass_through_plates: .nan
       watchdog.kinetic_energy: 5.1299806395304740e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -461,6 +463,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7280592621327297e-10
       gas.max_speed: 3.3601768879483113e-01
+      gas.courant: 1.6800884439741554e-02
       gas.mass_through_plates: 5.0059566415277313e-16
       watchdog.kinetic_energy: 3.1785085340598067e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -613,6 +616,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7282318200387001e-10
       gas.max_speed: 3.4118018324245702e-01
+      gas.courant: 1.7059009162122850e-02
       gas.mass_through_plates: 5.0484537124029243e-16
       watchdog.kinetic_energy: 2.8229287894106757e-11
       watchdog.max_overlap: 0.0000000000000000e+00
@@ -765,6 +769,7 @@ snapshots:
       gas.momentum_y: 0.0000000000000000e+00
       gas.momentum_z: 1.7284811258642990e-10
       gas.max_speed: 3.4579663434781160e-01
+      gas.courant: 1.7289831717390576e-02
       gas.mass_through_plates: 5.0441499895470697e-16
       watchdog.kinetic_energy: 2.9665188853314926e-11
       watchdog.max_overlap: 0.0000000000000000e+00
