@@ -87,7 +87,9 @@ void expect_bounded(const Outcome& o, const std::string& what, bool dissipative)
   ASSERT_EQ(o.error, "") << what;
   ASSERT_TRUE(std::isfinite(o.end)) << what;
   EXPECT_LE(o.end, 1.02 * o.start) << what;
-  if (dissipative) EXPECT_LT(o.end, o.start) << what;
+  if (dissipative) {
+    EXPECT_LT(o.end, o.start) << what;
+  }
 }
 
 }  // namespace
