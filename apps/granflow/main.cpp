@@ -52,8 +52,8 @@ commands:
                      each point's cost and its error against point 0 (every --vary
                      at its FIRST value: list each axis from most to least
                      accurate): largest overlap, kinetic energy, mixing index and
-                     mean heights over time (RMS differences), the final outcome.
-                     Writes DIR/study.csv, DIR/study.md and DIR/study.svg (error
+                     mean heights over time (RMS differences), the final outcome,
+                     a probe collision's restitution. Writes DIR/study.csv, DIR/study.md and DIR/study.svg (error
                      against wall time, Pareto front marked)
   describe NAME      parameters of a component type, or of a section
                      (simulation, species, plugins, components)

@@ -14,6 +14,13 @@
 //   height_rms_<s>   RMS difference of species s's mean height in the bed
 //                    (the same component's mean_height_<s>, a fraction of the bed)
 //   same_outcome     the final classification equals the reference's
+//   probe_e          the normal restitution of a probe collision: a head-on
+//                    pair of the scene's first species (the first radius its
+//                    insertion names, else 55 um) at 0.1 m/s, with the
+//                    point's contact law, integrator and time step, in a
+//                    large box without gravity; probe_e_error against the
+//                    contact block's `restitution` where it has one, else
+//                    against point 0's probe
 // and its cost (wall time, particle-steps/s) from the sweep. A point is on
 // the Pareto front when no other point is both cheaper and closer (wall
 // time against mixing_rms). Writes DIR/study.csv, DIR/study.md and
@@ -29,6 +36,10 @@
 #include <sstream>
 
 #include "granflow/errors.hpp"
+#include "granflow/plugin_loader.hpp"
+#include "granflow/registry.hpp"
+#include "granflow/scenario.hpp"
+#include "granflow/simulation.hpp"
 #include "sweep.hpp"
 
 namespace granflow {
@@ -152,7 +163,8 @@ std::string text(double v) {
 struct Row {
   std::vector<std::string> values;  // one per axis
   std::string name, status, outcome, folder;
-  double wall = NAN, rate = NAN, max_overlap = NAN, energy_rms = NAN, mixing_rms = NAN;
+  double wall = NAN, rate = NAN, max_overlap = NAN, energy_rms = NAN, mixing_rms = NAN, probe_e = NAN,
+         probe_error = NAN, probe_nominal = NAN;
   std::map<std::string, double> height_rms;
   bool same_outcome = false, pareto = false;
 };
@@ -165,6 +177,113 @@ std::string classifier(const Series& s) {
     if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
       return n.substr(0, n.size() - suffix.size());
   return "";
+}
+
+// The first `radius` under a node (depth first), as written ("55 um").
+const YNode* first_radius(const YNode& n) {
+  if (n.is_map()) {
+    for (const auto& e : n.entries) {
+      if (e.key == "radius" && e.node.is_scalar()) return &e.node;
+      if (const YNode* r = first_radius(e.node)) return r;
+    }
+  } else if (n.is_sequence()) {
+    for (const auto& i : n.items)
+      if (const YNode* r = first_radius(i)) return r;
+  }
+  return nullptr;
+}
+
+YNode scalar_node(const std::string& v) {
+  YNode n;
+  n.kind = YNode::Kind::Scalar;
+  n.scalar = v;
+  return n;
+}
+
+struct Probe {
+  double e = NAN, nominal = NAN;
+};
+
+// A head-on pair with the point's contact law and integrator at its time
+// step, from the run's scenario.resolved.yaml; run until the pair has met
+// and parted (at most 10^6 steps).
+Probe probe_collision(const fs::path& resolved_file, const SweepContext& context) {
+  Probe out;
+  const Scenario run = load_scenario(resolved_file);
+  Registry reg;
+  PluginLoader loader(reg);
+  for (const auto& d : context.plugin_paths) loader.add_search_dir(d);
+  for (const auto& d : context.config.plugin_paths) loader.add_search_dir(d);
+  const ResolvedScenario rr = resolve_scenario(run, reg, loader);
+  const YNode* comps = run.root.find("components");
+  const YNode* species = run.root.find("species");
+  const YNode* sim = run.root.find("simulation");
+  if (!comps || !species || !sim || !species->is_map() || species->entries.empty()) return out;
+  std::string contact, integrator, radius = "55 um";
+  for (const auto& c : rr.components) {
+    if (!c.enabled || !c.info) continue;
+    if (c.info->family == Family::contact && contact.empty()) contact = c.instance;
+    if (c.info->family == Family::integrator && integrator.empty()) integrator = c.instance;
+    if (c.info->family == Family::insertion && radius == "55 um")
+      if (const YNode* n = comps->find(c.instance))
+        if (const YNode* r = first_radius(*n)) radius = r->scalar;
+  }
+  if (contact.empty() || integrator.empty()) return out;
+  const YNode* law = comps->find(contact);
+  if (const YNode* e = law->find("restitution"); e && e->is_scalar()) out.nominal = std::stod(e->scalar);
+  const std::string sp = species->entries.front().key;
+  const double dt = rr.settings.time_step;
+  // The scene's own blocks copied in: the species, the law (its pair and
+  // wall lists included: the box gives the walls their names) and the
+  // integrator; the pair 2 steps apart at 0.1 m/s.
+  YNode root;
+  root.kind = YNode::Kind::Map;
+  YNode simulation;
+  simulation.kind = YNode::Kind::Map;
+  simulation.entries.push_back({"time_step", {}, *sim->find("time_step")});
+  simulation.entries.push_back({"end_time", {}, scalar_node("1")});
+  simulation.entries.push_back({"allow_large_time_step", {}, scalar_node("true")});
+  root.entries.push_back({"simulation", {}, simulation});
+  root.entries.push_back({"species", {}, *species});
+  YNode components;
+  components.kind = YNode::Kind::Map;
+  components.entries.push_back(
+      {"box", {}, parse_yaml_text("{type: box, lo: [-5 mm, -5 mm, -5 mm], hi: [5 mm, 5 mm, 5 mm]}", "probe")});
+  components.entries.push_back({contact, {}, *law});
+  components.entries.push_back({integrator, {}, *comps->find(integrator)});
+  const double gap = 2 * 0.1 * dt;
+  components.entries.push_back(
+      {"probe",
+       {},
+       parse_yaml_text("{type: particle_list, particles: [{species: " + sp + ", radius: " + radius + ", position: [-" +
+                           radius + ", 0, 0], velocity: [0.05, 0, 0]}, {species: " + sp + ", radius: " + radius +
+                           ", position: [" + radius + ", 0, 0], velocity: [-0.05, 0, 0]}]}",
+                       "probe")});
+  root.entries.push_back({"components", {}, components});
+  Scenario probe = load_scenario_text(to_yaml(root), "probe.yaml", resolved_file.parent_path());
+  Registry reg2;
+  PluginLoader loader2(reg2);
+  for (const auto& d : context.plugin_paths) loader2.add_search_dir(d);
+  for (const auto& d : context.config.plugin_paths) loader2.add_search_dir(d);
+  const ResolvedScenario pr = resolve_scenario(probe, reg2, loader2);
+  Simulation simu(probe, pr);
+  simu.setup_only();
+  // Move the pair 2 steps apart (the positions above touch exactly).
+  auto& P = simu.state().particles;
+  P.position()[0].x() -= 0.5 * gap;
+  P.position()[1].x() += 0.5 * gap;
+  const double touch = P.radius()[0] + P.radius()[1];
+  bool met = false;
+  for (int k = 0; k < 1000000; ++k) {
+    simu.advance(1);
+    const double d = P.position()[1].x() - P.position()[0].x();
+    met = met || d < touch;
+    if (met && d > touch) {
+      out.e = -(P.velocity()[0].x() - P.velocity()[1].x()) / 0.1;
+      break;
+    }
+  }
+  return out;
 }
 
 void write_svg(const fs::path& file, const std::string& title, const std::vector<Row>& rows) {
@@ -294,6 +413,17 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
     }
     row.same_outcome = !ref.outcome.empty() && row.outcome == ref.outcome;
   }
+  for (auto& row : rows) {
+    if (row.status != "done" || !fs::exists(out / row.folder / "scenario.resolved.yaml")) continue;
+    try {
+      const Probe pr = probe_collision(out / row.folder / "scenario.resolved.yaml", context);
+      row.probe_e = pr.e, row.probe_nominal = pr.nominal;
+    } catch (const std::exception& e) {
+      std::cout << "study: no probe collision for " << row.name << ": " << e.what() << "\n";
+    }
+  }
+  for (auto& row : rows)
+    row.probe_error = std::isfinite(row.probe_nominal) ? row.probe_e - row.probe_nominal : row.probe_e - ref.probe_e;
   for (auto& a : rows) {
     if (a.status != "done" || !std::isfinite(a.wall) || !std::isfinite(a.mixing_rms)) continue;
     a.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& b) {
@@ -308,13 +438,14 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
     for (const auto& a : axes) f << "," << a;
     f << ",status,wall_s,particle_steps_per_s,max_overlap,energy_rms,mixing_rms";
     for (const auto& sp : species) f << ",height_rms_" << sp;
-    f << ",outcome,same_outcome,pareto\n";
+    f << ",probe_e,probe_e_error,outcome,same_outcome,pareto\n";
     for (const auto& r : rows) {
       f << r.name;
       for (const auto& v : r.values) f << ",\"" << v << "\"";
       f << "," << r.status << "," << text(r.wall) << "," << text(r.rate) << "," << text(r.max_overlap) << ","
         << text(r.energy_rms) << "," << text(r.mixing_rms);
       for (const auto& sp : species) f << "," << text(r.height_rms.count(sp) ? r.height_rms.at(sp) : NAN);
+      f << "," << text(r.probe_e) << "," << text(r.probe_error);
       f << "," << r.outcome << "," << (r.status == "done" ? (r.same_outcome ? "yes" : "no") : "") << ","
         << (r.pareto ? "yes" : "no") << "\n";
     }
@@ -327,8 +458,8 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
     for (const auto& a : axes) f << " " << a << " |";
     f << " wall [s] | particle-steps/s | max overlap | energy_rms | mixing_rms |";
     for (const auto& sp : species) f << " height_rms " << sp << " |";
-    f << " outcome | same | Pareto |\n|";
-    for (std::size_t k = 0; k < axes.size() + 8 + species.size(); ++k) f << "---|";
+    f << " probe e | probe e error | outcome | same | Pareto |\n|";
+    for (std::size_t k = 0; k < axes.size() + 10 + species.size(); ++k) f << "---|";
     f << "\n";
     for (const auto& r : rows) {
       f << "|";
@@ -336,6 +467,7 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
       f << " " << text(r.wall) << " | " << text(r.rate) << " | " << text(r.max_overlap) << " | " << text(r.energy_rms)
         << " | " << text(r.mixing_rms) << " |";
       for (const auto& sp : species) f << " " << text(r.height_rms.count(sp) ? r.height_rms.at(sp) : NAN) << " |";
+      f << " " << text(r.probe_e) << " | " << text(r.probe_error) << " |";
       f << " " << (r.status == "done" ? r.outcome : r.status) << " | "
         << (r.status == "done" ? (r.same_outcome ? "yes" : "no") : "") << " | " << (r.pareto ? "yes" : "") << " |\n";
     }

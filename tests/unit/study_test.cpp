@@ -120,6 +120,14 @@ TEST(Study, TheMixingErrorIsTheRmsDifferenceOfTheSeries) {
   EXPECT_FALSE(t[1].at("height_rms_bronze").empty());
   EXPECT_GT(std::stod(t[1].at("max_overlap")), 0);
   EXPECT_TRUE(fs::exists(d.path() / "st/study.svg"));
+  // The probe collision: a head-on glass pair with each point's law at
+  // t_c/21 (t_c = 2.08e-5 s): within the first-order error docs/accuracy.md
+  // measured at t_c/25 (worst 1.6e-2 at e = 0.6), and its error is
+  // against the law's own restitution.
+  const double p0 = std::stod(t[0].at("probe_e")), p1 = std::stod(t[1].at("probe_e"));
+  EXPECT_NEAR(p0, 0.9, 0.01);
+  EXPECT_NEAR(p1, 0.5, 0.03);
+  EXPECT_NEAR(std::stod(t[1].at("probe_e_error")), p1 - 0.5, 1e-3);
   // Run again: nothing is rerun, the same table comes out.
   auto again =
       run_cli("study shaken.yaml --output st --jobs 2 --vary components.contact.restitution=0.9,0.5", d.path());
