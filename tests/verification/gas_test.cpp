@@ -699,3 +699,71 @@ TEST(GasSolver, AGasStepBeyondTheExplicitLimitsIsCaughtWithTheReason) {
   EXPECT_NE(error.find("the explicit convection is unstable above 1"), std::string::npos) << error;
   EXPECT_NE(error.find("at most 52 particle steps"), std::string::npos) << error;
 }
+
+// Every closure over the whole range of voidage a scene can reach, from
+// min_voidage (0.2, below random close packing at 0.36) to 1, and over
+// Reynolds numbers from 0 to 1000 (2 mm particles reach a few hundred):
+// finite, non-negative, and continuous (where neighbouring voidages 1e-4
+// apart differ by 1% or more, the interval is bisected down to 1e-10: a
+// jump stays, a steep but continuous stretch such as Beetstra's sqrt(1 -
+// eps) near eps = 1 does not), except Ergun / Wen-Yu's stated switch at 0.8,
+// whose jump is measured and compared with the two formulas of the paper
+// (issue 15 item 4).
+TEST(GasDrag, EveryClosureIsFiniteAndContinuousOverTheWholeVoidageRange) {
+  const char* closures[] = {"ergun_wen_yu", "di_felice", "beetstra", "stokes"};
+  for (const char* closure : closures) {
+    auto b = gftest::build(std::string("simulation: {time_step: 2.08e-6 s, end_time: 1e-4 s}\n"
+                                       "species: {glass: {density: 2525 kg/m^3}}\n"
+                                       "components:\n"
+                                       "  box: {type: box, hi: [0.66 mm, 0.66 mm, 6.6 mm]}\n"
+                                       "  gas: {type: compressible_gas, lo: [0, 0, 0], hi: [0.66 mm, 0.66 mm, 6.6 "
+                                       "mm], cells: [2, 1, 20]}\n"
+                                       "  drag: {type: ") +
+                           closure + "}\n  integrator: {type: symplectic_euler}\n");
+    b->sim->setup_only();
+    const granflow::GasCoupling& gas = b->sim->state().gas;
+    ASSERT_NE(gas.closure, nullptr) << closure;
+    for (double re : {0.0, 1e-3, 1.0, 10.0, 100.0, 1000.0}) {
+      std::vector<granflow::DragInput> in;
+      for (double eps = gas.min_voidage; eps <= 1 + 1e-12; eps += 1e-4)
+        in.push_back({std::min(eps, 1.0), re, 110e-6, kMu});
+      std::vector<double> F(in.size());
+      gas.closure->coefficients(in.data(), F.data(), in.size());
+      int jumps = 0;
+      for (std::size_t k = 0; k < F.size(); ++k) {
+        ASSERT_TRUE(std::isfinite(F[k]) && F[k] >= 0) << closure << " eps " << in[k].voidage << " Re " << re;
+        if (k == 0) continue;
+        auto at = [&](double eps) {
+          granflow::DragInput one{eps, re, 110e-6, kMu};
+          double f = 0;
+          gas.closure->coefficients(&one, &f, 1);
+          return f;
+        };
+        auto change = [](double x, double y) { return std::fabs(x - y) / std::max(x, y); };
+        if (change(F[k], F[k - 1]) < 0.01) continue;
+        double lo = in[k - 1].voidage, hi = in[k].voidage;
+        while (hi - lo > 1e-10) {  // follow the half with the larger change
+          const double mid = 0.5 * (lo + hi);
+          if (change(at(lo), at(mid)) >= change(at(mid), at(hi)))
+            hi = mid;
+          else
+            lo = mid;
+        }
+        if (change(at(lo), at(hi)) < 1e-3) continue;  // steep, but continuous
+        ++jumps;
+        // Only the switch of Ergun / Wen-Yu, where the step crosses 0.8.
+        ASSERT_STREQ(closure, "ergun_wen_yu") << "eps " << in[k].voidage << " Re " << re;
+        ASSERT_LE(in[k - 1].voidage, 0.8);
+        ASSERT_GT(in[k].voidage, 0.8);
+        const double ergun = 150.0 / 18.0 * 0.2 / 0.8 + 1.75 * re / (18 * 0.8);
+        const double wen_yu = std::pow(0.8, -2.65) * (1 + 0.15 * std::pow(re, 0.687));
+        EXPECT_NEAR(F[k - 1], ergun, 1e-3 * ergun) << "Re " << re;  // at eps = 0.8 (to the 1e-4 grid)
+        EXPECT_NEAR(F[k], wen_yu, 3e-3 * wen_yu) << "Re " << re;    // just above
+        if (re == 0) {
+          EXPECT_NEAR(F[k] / F[k - 1] - 1, wen_yu / ergun - 1, 3e-3);  // -13%: the "about 15%" stated
+        }
+      }
+      EXPECT_EQ(jumps, std::string(closure) == "ergun_wen_yu" ? 1 : 0) << closure << " Re " << re;
+    }
+  }
+}
