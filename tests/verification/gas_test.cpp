@@ -767,3 +767,63 @@ TEST(GasDrag, EveryClosureIsFiniteAndContinuousOverTheWholeVoidageRange) {
     }
   }
 }
+
+// The gas at 100 bar (SPEC §6: the segregation stronger than at 1 bar), in a
+// box shaken at 55 Hz, Gamma 11, with a small bed: the gas is 100 times
+// denser, so its viscous limit 100 times longer and its drag far larger; the
+// run must stay bounded (issue 15 item 4): gas speeds below 2 m/s (the box
+// moves at 0.31 m/s at most), particles below 1 m/s, finite pressures
+// within a few percent of 100 bar, the gas mass kept (measured at 0.04 s:
+// gas 0.12 m/s with the box at 0.10 m/s, particles 0.031 m/s, pressures
+// within 4 Pa of 1e7 Pa, the mass to round-off).
+TEST(GasSolver, HundredBarInAShakenBoxStaysBounded) {
+  std::string particles;
+  for (int k = 0; k < 48; ++k)
+    particles += "      - {species: glass, radius: 55 um, position: [" + sci(0.12e-3 + 0.111e-3 * (k % 4)) + ", " +
+                 sci(0.12e-3 + 0.111e-3 * ((k / 4) % 4)) + ", " + sci(0.0556e-3 + 0.111e-3 * (k / 16)) + "]}\n";
+  auto b = gftest::build(
+      "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: vibrating_box, hi: [0.66 mm, 0.66 mm, 6.6 mm], frequency: 55 Hz, gamma: 11}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1.32 mm], hi: [0.66 mm, 0.66 mm, 7.92 mm], cells: [2, 1, 28],\n"
+      "        pressure: 1e7 Pa, density: 120 kg/m^3}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.97, friction: 0.1}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  p:\n    type: particle_list\n    particles:\n" +
+      particles);
+  b->sim->setup_only();
+  const auto& st = b->sim->state();
+  const auto id = granflow::find_gas_fields(*st.grid);
+  auto gas_mass = [&] {
+    const auto& g = *st.grid;
+    const double* rho = g.data(id.density);
+    const double* eps = g.data(id.voidage);
+    const double* alpha = g.data(id.open_fraction);
+    double m = 0;
+    for (std::size_t c = 0; c < g.spec().cell_count(); ++c) m += alpha[c] * eps[c] * rho[c] * g.spec().cell_volume();
+    return m;
+  };
+  b->sim->advance(12);
+  const double m0 = gas_mass();
+  b->sim->advance(19200);  // 0.04 s: two cycles
+  const auto& g = *st.grid;
+  double umax = 0, pmin = INFINITY, pmax = 0;
+  for (std::size_t c = 0; c < g.spec().cell_count(); ++c) {
+    if (g.data(id.open_fraction)[c] <= 0) continue;
+    for (int d = 0; d < 3; ++d)
+      umax = std::max(umax, std::fabs(g.data(id.velocity)[3 * c + static_cast<std::size_t>(d)]));
+    pmin = std::min(pmin, g.data(id.pressure)[c]);
+    pmax = std::max(pmax, g.data(id.pressure)[c]);
+  }
+  double vmax = 0;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) vmax = std::max(vmax, st.particles.velocity()[i].norm());
+  EXPECT_LT(umax, 2.0);
+  EXPECT_LT(vmax, 1.0);
+  EXPECT_GT(vmax, 0.01);
+  EXPECT_GT(pmin, 0.97e7);
+  EXPECT_LT(pmax, 1.03e7);
+  EXPECT_NEAR(gas_mass() / m0, 1.0, 1e-3);
+}
