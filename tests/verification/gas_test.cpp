@@ -827,3 +827,47 @@ TEST(GasSolver, HundredBarInAShakenBoxStaysBounded) {
   EXPECT_LT(pmax, 1.03e7);
   EXPECT_NEAR(gas_mass() / m0, 1.0, 1e-3);
 }
+
+// Particles of 2 mm (scenarios/paper/large_2mm_55Hz_G11.yaml's scaling:
+// k_n by (2 mm / 110 um)^3 = 6,011, so the contact time and the step stay),
+// in air, shaken at 55 Hz, Gamma 11: a slip of 0.3 m/s is Re = 40 here
+// against 2 at 110 um, the closures' inertial terms in play. Two cycles,
+// bounded (issue 15 item 4; measured: gas 0.20 m/s, particles 0.21 m/s,
+// the highest centre 21 mm up).
+TEST(GasSolver, TwoMillimetreParticlesInAShakenBoxStayBounded) {
+  std::string particles;
+  for (int k = 0; k < 48; ++k)
+    particles += "      - {species: glass, radius: 1 mm, position: [" + sci(2.2e-3 + 2.02e-3 * (k % 4)) + ", " +
+                 sci(2.2e-3 + 2.02e-3 * ((k / 4) % 4)) + ", " + sci(1.01e-3 + 2.02e-3 * (k / 16)) + "]}\n";
+  auto b = gftest::build(
+      "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: vibrating_box, hi: [12 mm, 12 mm, 60 mm], frequency: 55 Hz, gamma: 11}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -3 mm], hi: [12 mm, 12 mm, 63 mm], cells: [2, 1, 22]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 120210 N/m, restitution: 0.97, friction: 0.1}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  p:\n    type: particle_list\n    particles:\n" +
+      particles);
+  b->sim->advance(19200);  // 0.04 s: two cycles
+  const auto& st = b->sim->state();
+  const auto id = granflow::find_gas_fields(*st.grid);
+  const auto& g = *st.grid;
+  double umax = 0;
+  for (std::size_t c = 0; c < g.spec().cell_count(); ++c)
+    for (int d = 0; d < 3; ++d)
+      umax = std::max(umax, std::fabs(g.data(id.velocity)[3 * c + static_cast<std::size_t>(d)]));
+  double vmax = 0, zmax = 0;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) {
+    vmax = std::max(vmax, st.particles.velocity()[i].norm());
+    zmax = std::max(zmax, st.particles.position()[i].z());
+  }
+  std::printf("2 mm: gas %.3g m/s, particles %.3g m/s, highest centre %.3g mm\n", umax, vmax, 1e3 * zmax);
+  EXPECT_TRUE(std::isfinite(umax) && std::isfinite(vmax));
+  EXPECT_LT(umax, 2.0);
+  EXPECT_LT(vmax, 1.5);
+  EXPECT_GT(vmax, 0.05);  // the box did throw them
+  EXPECT_LT(zmax, 60e-3);
+}
