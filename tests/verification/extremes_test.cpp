@@ -133,8 +133,8 @@ TEST(Extremes, StiffnessFrom20To2e5WithTheStepScaled) {
 // dt < (2 / pi) t_c = 0.64 t_c for an undamped contact; the guard allows
 // 0.25 t_c. At half the stability limit the guard refuses, and with
 // allow_large_time_step the run is stable (with a large restitution error);
-// at twice the limit the guard refuses, and allowed anyway, the watchdog
-// stops it.
+// at the limit and at twice it the guard refuses, and allowed anyway, the
+// watchdog stops it.
 TEST(Extremes, StepsAroundTheStabilityLimit) {
   const std::string contact = "{type: linear_spring_dashpot, stiffness: 20, restitution: 1, friction: 0}";
   const double limit = 2.0 / M_PI * glass_contact_time(20);
@@ -151,6 +151,11 @@ TEST(Extremes, StepsAroundTheStabilityLimit) {
     return run(s, 20000);
   };
   expect_bounded(allow(0.5), "0.5 x the stability limit", false);
+  // At the limit itself (w dt = 2, marginal for a lone spring; a column's
+  // stiffest modes, several contacts in series, are above it): stopped by
+  // the watchdog (measured: at step 400, an overlap).
+  const Outcome edge = allow(1.0);
+  EXPECT_NE(edge.error.find("watchdog stopped the run"), std::string::npos) << edge.error;
   const Outcome unstable = allow(2.0);
   EXPECT_NE(unstable.error.find("watchdog stopped the run"), std::string::npos) << unstable.error;
 }
