@@ -39,7 +39,9 @@ commands:
   sweep FILE --vary KEY=V1,V2,... [--vary ...] [--output DIR] [--jobs N] [--threads N]
            [--allow-scene-plugins]
                      run the scene at every point of the grid of the --vary values
-                     (each point a `run --set ...` in DIR/<point>/, default
+                     (keys that move together: --vary KEY1,KEY2=A1:B1,A2:B2, e.g.
+                     a stiffness and the time step scaled to it;
+                     each point a `run --set ...` in DIR/<point>/, default
                      runs/sweep-<scene>), --jobs at once (default: one per core, with
                      the cores' threads split between them); validates every point
                      first; run again to resume (finished runs are kept, unfinished

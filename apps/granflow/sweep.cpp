@@ -70,9 +70,14 @@ std::vector<std::string> split_sweep_values(const std::string& values) {
 
 namespace {
 
+// One --vary: a key and its values, or several keys that move together
+// (--vary 'components.contact.stiffness,simulation.time_step=20:2.08e-6,200:6.58e-7'),
+// each value then holding one part per key, split at ':'.
 struct Axis {
-  std::string key;                  // components.box.frequency
-  std::vector<std::string> values;  // as given
+  std::string key;                              // as given: components.box.frequency, or KEY1,KEY2
+  std::vector<std::string> keys;                // the key, or each linked key
+  std::vector<std::string> values;              // as given
+  std::vector<std::vector<std::string>> parts;  // per value, one part per key
 };
 
 struct Point {
@@ -191,7 +196,8 @@ void write_csv(const fs::path& file, const std::vector<Axis>& axes, const std::v
   {
     std::ofstream f(tmp);
     f << "point";
-    for (const auto& a : axes) f << "," << csv_field(a.key);
+    for (const auto& a : axes)
+      for (const auto& k : a.keys) f << "," << csv_field(k);
     f << ",status,outcome,final_state_time_s,mixing_index,wall_s,particle_steps_per_s,frequency_Hz,gamma,folder\n";
     for (const auto& p : points) {
       f << csv_field(p.name);
@@ -317,6 +323,46 @@ int hardware_cores() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
+std::vector<std::string> split_at(const std::string& s, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : s)
+    if (c == sep)
+      out.emplace_back();
+    else
+      out.back() += c;
+  for (auto& v : out) {
+    const auto b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+    v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+// KEY=V1,V2,... or KEY1,KEY2=A1:B1,A2:B2,... (linked keys: the k-th value of
+// each moves together, e.g. a stiffness and the time step scaled to it).
+Axis parse_axis(const std::string& key, const std::string& values, const std::vector<Axis>& before) {
+  Axis ax{key, split_at(key, ','), split_sweep_values(values), {}};
+  for (const auto& k : ax.keys)
+    if (k.empty()) throw InputError({}, "--vary '" + key + "' has an empty key (linked keys: KEY1,KEY2=A1:B1,A2:B2)");
+  for (const auto& x : ax.values) {
+    if (x.empty()) throw InputError({}, "--vary " + key + " has an empty value in '" + values + "'");
+    auto parts = ax.keys.size() == 1 ? std::vector<std::string>{x} : split_at(x, ':');
+    if (parts.size() != ax.keys.size())
+      throw InputError({}, "--vary " + key + ": the value '" + x + "' has " + std::to_string(parts.size()) +
+                               " part(s) for " + std::to_string(ax.keys.size()) +
+                               " linked keys; give each value as A:B (one part per key, separated by ':')");
+    for (const auto& part : parts)
+      if (part.empty()) throw InputError({}, "--vary " + key + " has an empty part in the value '" + x + "'");
+    ax.parts.push_back(std::move(parts));
+  }
+  for (const auto& k : ax.keys) {
+    if (std::count(ax.keys.begin(), ax.keys.end(), k) > 1) throw InputError({}, "--vary " + k + " is given twice");
+    for (const auto& other : before)
+      if (std::find(other.keys.begin(), other.keys.end(), k) != other.keys.end())
+        throw InputError({}, "--vary " + k + " is given twice");
+  }
+  return ax;
+}
+
 long parse_count(const std::string& option, const std::string& v, long lo, long hi) {
   char* end = nullptr;
   const long n = std::strtol(v.c_str(), &end, 10);
@@ -344,12 +390,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
         throw InputError({}, "--vary '" + v + "' is not KEY=V1,V2,... (e.g. --vary components.box.frequency=25,50,75)");
-      Axis ax{v.substr(0, eq), split_sweep_values(v.substr(eq + 1))};
-      for (const auto& x : ax.values)
-        if (x.empty()) throw InputError({}, "--vary " + ax.key + " has an empty value in '" + v.substr(eq + 1) + "'");
-      for (const auto& other : axes)
-        if (other.key == ax.key) throw InputError({}, "--vary " + ax.key + " is given twice");
-      axes.push_back(std::move(ax));
+      axes.push_back(parse_axis(v.substr(0, eq), v.substr(eq + 1), axes));
     } else if (a == "--output") {
       out = next("a folder");
     } else if (a == "--jobs") {
@@ -385,11 +426,13 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::size_t rest = k, stride = total;
     for (const auto& ax : axes) {
       stride /= ax.values.size();
-      const std::string& v = ax.values[rest / stride];
+      const auto& parts = ax.parts[rest / stride];
       rest %= stride;
-      p.values.push_back(v);
-      p.assignments.push_back(ax.key + "=" + v);
-      p.name += "_" + folder_part(last_part(ax.key) + "=" + v);
+      for (std::size_t j = 0; j < ax.keys.size(); ++j) {
+        p.values.push_back(parts[j]);
+        p.assignments.push_back(ax.keys[j] + "=" + parts[j]);
+        p.name += "_" + folder_part(last_part(ax.keys[j]) + "=" + parts[j]);
+      }
     }
     points.push_back(std::move(p));
   }
@@ -404,7 +447,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     for (const auto& d : context.config.plugin_paths) loader.add_search_dir(d);
     loader.allow_scene_plugins(allow_scene_plugins);
     Scenario sc = base;
-    for (std::size_t k = 0; k < axes.size(); ++k) set_scenario_value(sc, p.assignments[k], "--vary " + axes[k].key);
+    for (const auto& a : p.assignments) set_scenario_value(sc, a, "--vary " + a.substr(0, a.find('=')));
     try {
       ResolvedScenario r = resolve_scenario(sc, reg, loader);
       RunOptions opt;

@@ -120,6 +120,40 @@ TEST(Sweep, EveryPointRunsWithItsValueAndIsCollected) {
   EXPECT_FALSE(fs::exists(d.path() / "sw/phase_diagram.svg"));  // (not shaken: no diagram)
 }
 
+// Linked keys move together (a stiffness and the step scaled to it, here a
+// velocity and the flight time): two points, not four, each ending at
+// z0 + v T with its own pair; the CSV has a column per key. A value with
+// the wrong number of parts is refused before anything runs.
+TEST(Sweep, LinkedKeysMoveTogether) {
+  TempDir d;
+  std::ofstream(d.path() / "flight.yaml") << kFlight;
+  auto r = run_cli(
+      "sweep flight.yaml --output sw --jobs 2 --vary "
+      "'components.p.particles.0.velocity,simulation.end_time=[0, 0, 0.1]:0.01 s,[0, 0, 0.2]:0.02 s'",
+      d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto rows = csv_rows(d.path() / "sw/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u) << r.out;
+  EXPECT_EQ(rows[0][1], "components.p.particles.0.velocity");
+  EXPECT_EQ(rows[0][2], "simulation.end_time");
+  const double expected[] = {1e-3 + 0.1 * 0.01, 1e-3 + 0.2 * 0.02};
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_EQ(rows[k][3], "done") << rows[k][0];
+    EXPECT_NEAR(final_height(d.path() / "sw" / rows[k].back()), expected[k - 1], 1e-9) << rows[k][0];
+  }
+  EXPECT_EQ(rows[2][2], "0.02 s");
+
+  r = run_cli(
+      "sweep flight.yaml --output bad --vary 'components.p.particles.0.velocity,simulation.end_time=[0, 0, 0.1]'",
+      d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("has 1 part(s) for 2 linked keys"), std::string::npos) << r.err;
+  r = run_cli("sweep flight.yaml --output bad --vary simulation.end_time,simulation.end_time=1:2", d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("is given twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.path() / "bad"));
+}
+
 // A shaken, classified scene: the outcome per point, the phase diagram;
 // run again, finished runs are kept as they are, an unfinished one continues
 // from its checkpoint; a different grid in the same folder is refused.
