@@ -173,9 +173,30 @@ std::string numbers(const double* v, std::size_t n) {
   return s + "]";
 }
 
+// The processor this runs on (vendor, family and model from /proc/cpuinfo):
+// with the same compiler, flags and feature bits, two CPU generations gave
+// the gas cases different last digits (AMD family 26 against the machine
+// that wrote the files: up to 4e-13 of the scale, the contact cases equal),
+// from -march=native's code or libm's per-CPU variants. "" where unknown.
+std::string processor() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line, vendor, family, model;
+  auto value = [&](const std::string& l) {
+    const auto c = l.find(':');
+    return c == std::string::npos ? std::string() : l.substr(l.find_first_not_of(" \t", c + 1));
+  };
+  while (std::getline(f, line) && line.find_first_not_of(" \t") != std::string::npos) {
+    if (line.rfind("vendor_id", 0) == 0) vendor = value(line);
+    if (line.rfind("cpu family", 0) == 0) family = value(line);
+    if (line.rfind("model\t", 0) == 0 || line.rfind("model :", 0) == 0) model = value(line);
+  }
+  return vendor.empty() ? std::string() : " cpu " + vendor + " " + family + "/" + model;
+}
+
 // The arithmetic of this build: the compiler and the flags that can change a
 // floating-point result (tests/CMakeLists.txt), what the target CPU offers
-// (-march=native: FMA contraction, vector width) and the C library (libm).
+// (-march=native: FMA contraction, vector width), the processor and the C
+// library (libm).
 std::string arithmetic() {
   std::string a = GRANFLOW_GOLDEN_ARITHMETIC;
 #ifdef __FMA__
@@ -187,6 +208,7 @@ std::string arithmetic() {
 #ifdef __AVX512F__
   a += " avx512f";
 #endif
+  a += processor();
 #ifdef __GLIBC__
   a += std::string(" glibc ") + gnu_get_libc_version();
 #endif

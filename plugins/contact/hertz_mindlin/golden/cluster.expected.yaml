@@ -15,7 +15,7 @@
 # gas cases (scaled: 1e-6), where the pressure gradient is a difference of pressures near
 # 1e5 Pa that the gas solver's iterations leave to 1e-10 of p0. docs/contributing.md,
 # "Golden-output tests", says what each tolerance can and cannot catch.
-arithmetic: "GNU 12.2.0 -O2 -fno-math-errno -fno-trapping-math -fopenmp-simd -march=native fma avx2 avx512f glibc 2.36"
+arithmetic: "GNU 12.2.0 -O2 -fno-math-errno -fno-trapping-math -fopenmp-simd -march=native fma avx2 avx512f cpu AuthenticAMD 26/2 glibc 2.36"
 tolerance: {ulps: 0, scaled: 1e-11}
 steps: [0, 1, 100, 850, 2000, 3000]
 snapshots:
