@@ -871,3 +871,53 @@ TEST(GasSolver, TwoMillimetreParticlesInAShakenBoxStayBounded) {
   EXPECT_GT(vmax, 0.05);  // the box did throw them
   EXPECT_LT(zmax, 60e-3);
 }
+
+// A bed over half the floor of a shaken box: the floor's cut cells are, for
+// a moment each cycle, slivers a few um high (open 3e-4 at the least here),
+// and the pressure under the bed differs from the pressure beside it. A
+// sliver is merged with the cell above it for the pressure; its side faces
+// used to be solved on their own, with next to no drag (no particle centre
+// in a sliver), and the gas in them ran to 14 m/s in the reference bed
+// (stopped by the Courant check). Folded into the merged cells' side faces,
+// the slivers' gas moves with its neighbours. Measured in this scene: the
+// fastest gas in a cell open less than 5%, 0.39 m/s folded, 1.40 m/s as
+// before (the box's peak speed 0.31 m/s); anywhere, 1.74 m/s either way.
+TEST(GasSolver, SliversUnderAHalfCoveredFloorStayCalm) {
+  std::string particles;
+  for (int k = 0; k < 360; ++k)
+    particles += "      - {species: glass, radius: 55 um, position: [" + sci(0.0556e-3 + 0.111e-3 * (k % 6)) + ", " +
+                 sci(0.0556e-3 + 0.111e-3 * ((k / 6) % 5)) + ", " + sci(0.0556e-3 + 0.111e-3 * (k / 30)) + "]}\n";
+  auto b = gftest::build(
+      "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}}\n"
+      "components:\n"
+      "  gravity: {type: gravity}\n"
+      "  box: {type: vibrating_box, hi: [1.32 mm, 0.66 mm, 6.6 mm], frequency: 55 Hz, gamma: 11}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1.32 mm], hi: [1.32 mm, 0.66 mm, 7.92 mm], cells: [4, 1, 28]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  contact: {type: linear_spring_dashpot, stiffness: 20 N/m, restitution: 0.97, friction: 0.1}\n"
+      "  integrator: {type: symplectic_euler}\n"
+      "  p:\n    type: particle_list\n    particles:\n" +
+      particles);
+  b->sim->setup_only();
+  const auto& st = b->sim->state();
+  const auto id = granflow::find_gas_fields(*st.grid);
+  double umax = 0, usliver = 0, smallest_open = 1;
+  for (int s = 0; s < 1600; ++s) {  // 0.04 s, two cycles, every gas step
+    b->sim->advance(12);
+    const auto& g = *st.grid;
+    for (std::size_t c = 0; c < g.spec().cell_count(); ++c) {
+      const double a = g.data(id.open_fraction)[c];
+      if (a <= 0) continue;
+      smallest_open = std::min(smallest_open, a);
+      for (int d = 0; d < 3; ++d) {
+        const double u = std::fabs(g.data(id.velocity)[3 * c + static_cast<std::size_t>(d)]);
+        umax = std::max(umax, u);
+        if (a < 0.05) usliver = std::max(usliver, u);
+      }
+    }
+  }
+  EXPECT_LT(smallest_open, 0.01);  // the slivers were there
+  EXPECT_LT(usliver, 0.8) << "fastest gas in a cell open less than 5%";
+  EXPECT_LT(umax, 3.0) << "fastest gas in an open cell";
+}

@@ -31,6 +31,10 @@
 // last solve update m_c (mass conserved to round-off, whatever the
 // tolerance), p_c = c^2 m_c / (alpha V eps), and the face velocities.
 //
+// A small cut cell (open less than half) shares one pressure unknown with
+// the cell of its column it merges with, and its side faces are part of
+// that cell's side faces: one face between two merged pairs, of the summed
+// open area, whose velocity the small cells' side faces take.
 // Moving plates: a cell that leaves the box (alpha -> 0) hands its mass to
 // the open cell next to it in z before the solve; a cell that comes back
 // starts empty, its face to the open neighbour opens with the plate's
@@ -483,6 +487,7 @@ class CompressibleGas final : public Component {
     unknown_.resize(nc);
     for (std::size_t c = 0; c < nc; ++c) unknown_[c] = alpha[c] > 0 ? st.gas.merge[c] : static_cast<std::uint32_t>(c);
     face_geometry(st, alpha);
+    fold_side_faces();
     plates(st, alpha, eps, rho, B, M, grav);
 
     // Momentum: a_f u_f = b_f - eps_f (p_R - p_L) / h on every open face between two unknowns.
@@ -542,7 +547,7 @@ class CompressibleGas final : public Component {
           // Upwind density from the velocity this iterate gives (the old one first).
           const double uf = iter == 0 ? u_[f] : (b_[f] - epsf_[f] * (pn[uR] - pn[uL]) / h[F.d]) / a_[f];
           rhof[f] = (uf >= 0 ? pn[uL] : pn[uR]) / c2_;
-          const double A = face_open_[f] * area[F.d];
+          const double A = open_area_[f] * area[F.d];
           k = dt_ * A * rhof[f] * epsf_[f] * epsf_[f] / (a_[f] * h[F.d]);
           gf = dt_ * A * rhof[f] * epsf_[f] * b_[f] / a_[f];
         }
@@ -610,6 +615,8 @@ class CompressibleGas final : public Component {
       mass[uR] += flux;
       u_[f] = (b_[f] - epsf_[f] * (pn[uR] - pn[uL]) / h[F.d]) / a_[f];
     }
+    for (std::size_t f = 0; f < nf; ++f)
+      if (fold_[f] != kNone) u_[f] = u_[static_cast<std::size_t>(fold_[f])];
     double through_plates = 0;  // mass into the box this step
     for (Plate& b : plates_) {
       double into;
@@ -668,10 +675,23 @@ class CompressibleGas final : public Component {
     const double speed = std::fabs(u_[at]), h = spec_.spacing[faces_[at].d];
     const auto most = static_cast<long long>(std::floor(h / speed / ctx.settings.time_step));
     const char* axis[3] = {"x", "y", "z"};
+    // Where: the face's two cells, their open fraction and voidage (a small
+    // cut cell or a packed one is the usual suspect).
+    const GridFields& g = *ctx.state.grid;
+    const double* alpha = g.data(ids_.open_fraction);
+    const double* eps = g.data(ids_.voidage);
+    const std::size_t nx = static_cast<std::size_t>(spec_.cells[0]), ny = static_cast<std::size_t>(spec_.cells[1]);
+    auto cell_text = [&](std::int32_t c) {
+      if (c == kNone) return std::string("the wall");
+      const auto u = static_cast<std::size_t>(c);
+      return "cell (" + std::to_string(u % nx) + ", " + std::to_string((u / nx) % ny) + ", " +
+             std::to_string(u / (nx * ny)) + ") open " + number_text(alpha[u]) + ", voidage " + number_text(eps[u]);
+    };
+    const std::string where = " between " + cell_text(faces_[at].L) + " and " + cell_text(faces_[at].R);
     throw RunError("gas solver '" + instance_ + "': the Courant number reached " + number_text(worst) +
                    " at gas step " + std::to_string(steps_) + " (t = " + number_text(ctx.time) + " s): gas speed " +
-                   number_text(speed) + " m/s across a face normal to " + axis[faces_[at].d] + " with cells of " +
-                   number_text(h) + " m and a gas step of " + number_text(dt_) +
+                   number_text(speed) + " m/s across a face normal to " + axis[faces_[at].d] + where +
+                   ", with cells of " + number_text(h) + " m and a gas step of " + number_text(dt_) +
                    " s; the explicit convection is unstable above 1. Lower the gas step (the component's `every`, "
                    "at most " +
                    std::to_string(std::max<long long>(most, 1)) +
@@ -781,10 +801,42 @@ class CompressibleGas final : public Component {
     last_unknown_ = unknown_;
   }
 
-  // A face with a momentum equation: open, and between two unknowns.
+  // A face with a momentum equation: open, between two unknowns, and not
+  // folded into another.
   bool solved(std::size_t f) const {
     const Face& F = faces_[f];
-    return face_open_[f] > 0 && unknown_[static_cast<std::size_t>(F.L)] != unknown_[static_cast<std::size_t>(F.R)];
+    return face_open_[f] > 0 && fold_[f] == kNone &&
+           unknown_[static_cast<std::size_t>(F.L)] != unknown_[static_cast<std::size_t>(F.R)];
+  }
+
+  // A small cut cell is one pressure unknown with the cell it merges with,
+  // so its side face is part of that cell's side face: the face between two
+  // merged pairs side by side is one face, of their summed open area, and
+  // the small cells' own side face takes its velocity after the solve.
+  // Solved on its own, a small cell's side face has next to no drag (the
+  // particle centres sit above the sliver) while the pressure difference of
+  // the two columns drives it; in the reference bed (a sliver 1.2 um high,
+  // open 0.0036) its gas reached 14 m/s and stopped the run on the Courant
+  // check. Mass is still exact: only solved faces carry a flux.
+  void fold_side_faces() {
+    fold_.assign(faces_.size(), kNone);
+    open_area_ = face_open_;
+    const std::size_t nx = static_cast<std::size_t>(spec_.cells[0]), ny = static_cast<std::size_t>(spec_.cells[1]);
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const Face& F = faces_[f];
+      if (F.d == 2 || F.L == kNone || F.R == kNone || face_open_[f] <= 0) continue;
+      const auto L = static_cast<std::size_t>(F.L), R = static_cast<std::size_t>(F.R);
+      const std::uint32_t tL = unknown_[L], tR = unknown_[R];
+      if ((tL == L && tR == R) || tL == tR) continue;  // neither merged, or one unknown (not solved)
+      const int i = static_cast<int>(tL % nx), j = static_cast<int>((tL / nx) % ny),
+                k = static_cast<int>(tL / (nx * ny));
+      const std::int32_t g = cell_face(F.d, 1, i, j, k);
+      if (g == kNone || g == static_cast<std::int32_t>(f)) continue;
+      const Face& G = faces_[static_cast<std::size_t>(g)];
+      if (G.L != static_cast<std::int32_t>(tL) || G.R != static_cast<std::int32_t>(tR)) continue;  // not side by side
+      fold_[f] = g;
+      open_area_[static_cast<std::size_t>(g)] += face_open_[f];
+    }
   }
 
   // The z face inside a merged pair: linear between the plate's velocity and
@@ -893,6 +945,8 @@ class CompressibleGas final : public Component {
   std::array<std::array<int, 3>, 3> face_dims_{};
   std::vector<double> div_;  // div u per cell, from the faces' velocities at the start of the step
   std::vector<double> u_, face_open_, wall_u_, a_, b_, epsf_;
+  std::vector<double> open_area_;   // per face, its open fraction plus those folded into it
+  std::vector<std::int32_t> fold_;  // per face, the face it is folded into (kNone: itself)
   std::vector<Eigen::Triplet<double>> triplets_;
   std::vector<std::size_t> diag_slot_;
   std::vector<std::array<std::size_t, 4>> face_slot_;
