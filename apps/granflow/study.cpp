@@ -18,7 +18,8 @@
 //                    pair of the scene's first species (the first radius its
 //                    insertion names, else 55 um) at 0.1 m/s, with the
 //                    point's contact law, integrator and time step, in a
-//                    large box without gravity; probe_e_error against the
+//                    large box without gravity, the mean over 16 places in a
+//                    step where the contact begins; probe_e_error against the
 //                    contact block's `restitution` where it has one, else
 //                    against point 0's probe
 // and its cost (wall time, particle-steps/s) from the sweep. A point is on
@@ -206,7 +207,7 @@ struct Probe {
 
 // A head-on pair with the point's contact law and integrator at its time
 // step, from the run's scenario.resolved.yaml; run until the pair has met
-// and parted (at most 10^6 steps).
+// and parted (at most 10^6 steps); e is the mean over start phases.
 Probe probe_collision(const fs::path& resolved_file, const SweepContext& context) {
   Probe out;
   const Scenario run = load_scenario(resolved_file);
@@ -235,7 +236,7 @@ Probe probe_collision(const fs::path& resolved_file, const SweepContext& context
   const double dt = rr.settings.time_step;
   // The scene's own blocks copied in: the species, the law (its pair and
   // wall lists included: the box gives the walls their names) and the
-  // integrator; the pair 2 steps apart at 0.1 m/s.
+  // integrator; the pair closing at 0.1 m/s.
   YNode root;
   root.kind = YNode::Kind::Map;
   YNode simulation;
@@ -251,7 +252,6 @@ Probe probe_collision(const fs::path& resolved_file, const SweepContext& context
       {"box", {}, parse_yaml_text("{type: box, lo: [-5 mm, -5 mm, -5 mm], hi: [5 mm, 5 mm, 5 mm]}", "probe")});
   components.entries.push_back({contact, {}, *law});
   components.entries.push_back({integrator, {}, *comps->find(integrator)});
-  const double gap = 2 * 0.1 * dt;
   components.entries.push_back(
       {"probe",
        {},
@@ -266,23 +266,32 @@ Probe probe_collision(const fs::path& resolved_file, const SweepContext& context
   for (const auto& d : context.plugin_paths) loader2.add_search_dir(d);
   for (const auto& d : context.config.plugin_paths) loader2.add_search_dir(d);
   const ResolvedScenario pr = resolve_scenario(probe, reg2, loader2);
-  Simulation simu(probe, pr);
-  simu.setup_only();
-  // Move the pair 2 steps apart (the positions above touch exactly).
-  auto& P = simu.state().particles;
-  P.position()[0].x() -= 0.5 * gap;
-  P.position()[1].x() += 0.5 * gap;
-  const double touch = P.radius()[0] + P.radius()[1];
-  bool met = false;
-  for (int k = 0; k < 1000000; ++k) {
-    simu.advance(1);
-    const double d = P.position()[1].x() - P.position()[0].x();
-    met = met || d < touch;
-    if (met && d > touch) {
-      out.e = -(P.velocity()[0].x() - P.velocity()[1].x()) / 0.1;
-      break;
+  // Where in a step the contact begins moves e a lot (by up to 0.006 at
+  // e = 0.97 and t_c/10, docs/accuracy.md): the mean over 16 start phases,
+  // the pair 2 + (k + 1/2)/16 steps apart (the positions above touch exactly).
+  constexpr int kPhases = 16;
+  double sum = 0;
+  for (int phase = 0; phase < kPhases; ++phase) {
+    Simulation simu(probe, pr);
+    simu.setup_only();
+    auto& P = simu.state().particles;
+    const double gap = 0.1 * dt * (2 + (phase + 0.5) / kPhases);
+    P.position()[0].x() -= 0.5 * gap;
+    P.position()[1].x() += 0.5 * gap;
+    const double touch = P.radius()[0] + P.radius()[1];
+    bool met = false, parted = false;
+    for (int k = 0; k < 1000000 && !parted; ++k) {
+      simu.advance(1);
+      const double d = P.position()[1].x() - P.position()[0].x();
+      met = met || d < touch;
+      if (met && d > touch) {
+        sum += -(P.velocity()[0].x() - P.velocity()[1].x()) / 0.1;
+        parted = true;
+      }
     }
+    if (!parted) return out;
   }
+  out.e = sum / kPhases;
   return out;
 }
 
@@ -386,6 +395,11 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
   if (ref.status != "done")
     throw RunError("the study's reference, point " + ref.name +
                    " (every --vary at its first value), did not finish; nothing to compare with");
+  if (!fs::exists(out / ref.folder / "series.csv"))
+    throw RunError("the study's reference, point " + ref.name +
+                   ", wrote no series.csv: a study compares time "
+                   "series, so the scene needs a scalar_series component (and a watchdog and a segregation "
+                   "analysis for the overlap and mixing errors)");
   const Series rs = read_series(out / ref.folder / "series.csv");
   const std::string who = classifier(rs);
   std::vector<std::string> species;
@@ -397,6 +411,10 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
 
   for (auto& row : rows) {
     if (row.status != "done") continue;
+    if (!fs::exists(out / row.folder / "series.csv")) {
+      std::cout << "study: " << row.name << " wrote no series.csv; its errors are left empty\n";
+      continue;
+    }
     const Series s = read_series(out / row.folder / "series.csv");
     const auto overlap = samples(s, s.column("watchdog.max_overlap"));
     for (const auto& o : overlap)

@@ -52,7 +52,7 @@ struct Error {
 Error restitution_error(const char* integrator, const char* dashpot, double e, double steps_per_contact) {
   const double dt = contact_time(e) / steps_per_contact;
   Error err;
-  constexpr int kPhases = 8;
+  constexpr int kPhases = 32;
   for (int k = 0; k < kPhases; ++k) {
     const double d = measured_e(integrator, dashpot, e, dt, 2 + (k + 0.5) / kPhases) - e;
     err.mean += d / kPhases;
@@ -63,11 +63,11 @@ Error restitution_error(const char* integrator, const char* dashpot, double e, d
 
 }  // namespace
 
-// The order from the error (mean over the start phases) at t_c/100 and t_c/400.
-double order(const char* integrator, const char* dashpot, double e) {
-  return std::log2(std::fabs(restitution_error(integrator, dashpot, e, 100).mean /
-                             restitution_error(integrator, dashpot, e, 400).mean)) /
-         2;
+// The order from the error between t_c/n and t_c/(4 n): of the mean over
+// the start phases, or of the worst phase.
+double order(const char* integrator, const char* dashpot, double e, double n, bool worst) {
+  const Error a = restitution_error(integrator, dashpot, e, n), b = restitution_error(integrator, dashpot, e, 4 * n);
+  return std::log2(worst ? a.worst / b.worst : std::fabs(a.mean / b.mean)) / 2;
 }
 
 // Prints the table of docs/accuracy.md (restitution error against dt).
@@ -79,7 +79,7 @@ TEST(ContactOrder, RestitutionErrorAgainstTheStep) {
       for (double n : per_contact) {
         const Error se = restitution_error("symplectic_euler", dashpot, e, n);
         const Error vv = restitution_error("velocity_verlet", dashpot, e, n);
-        std::printf("  t_c/dt %4.0f  error of e: mean %+.3e (%+.2e of e), worst of 8 phases %.3e\n", n, se.mean,
+        std::printf("  t_c/dt %4.0f  error of e: mean %+.3e (%+.2e of e), worst of 32 phases %.3e\n", n, se.mean,
                     se.mean / e, se.worst);
         // For forces of position and velocity the two integrators are one
         // scheme: velocity Verlet's v_{n+1/2} is symplectic Euler's v_{n+1}.
@@ -89,32 +89,47 @@ TEST(ContactOrder, RestitutionErrorAgainstTheStep) {
     }
 }
 
+// The half-step dashpot's error is first order in its worst start phase
+// for every e (the dashpot still acts in the last step of a contact, which
+// samples an overlap anywhere from 0 to v dt: a jump of about gamma dt / m
+// in e between neighbouring phases, 6e-3 at e = 0.97 and t_c/10), and in
+// its mean over the phases where the damping is strong; at e = 0.97 the
+// phases' errors nearly cancel (mean 3.7e-6 at t_c/100, order 0.8).
 TEST(ContactOrder, TheHalfStepDashpotIsFirstOrderForBothIntegrators) {
   for (const char* integrator : {"symplectic_euler", "velocity_verlet"})
     for (double e : {0.2, 0.6, 0.97}) {
-      const double p = order(integrator, "half_step", e);
-      EXPECT_GT(p, 0.85) << integrator << " e = " << e;
-      EXPECT_LT(p, 1.2) << integrator << " e = " << e;
+      const double p = order(integrator, "half_step", e, 100, true);
+      EXPECT_GT(p, 0.85) << integrator << " e = " << e << " (worst phase)";
+      EXPECT_LT(p, 1.2) << integrator << " e = " << e << " (worst phase)";
+      if (e > 0.9) continue;
+      const double q = order(integrator, "half_step", e, 100, false);
+      EXPECT_GT(q, 0.85) << integrator << " e = " << e << " (mean)";
+      EXPECT_LT(q, 1.2) << integrator << " e = " << e << " (mean)";
     }
   // What a user meets at the reference step's resolution: e = 0.2 at
-  // t_c/10 is off by more than 10% (mean over start phases).
+  // t_c/10 is off by more than 10% (mean over start phases), and e = 0.97
+  // by up to 0.5% for an unlucky phase.
   EXPECT_LT(restitution_error("symplectic_euler", "half_step", 0.2, 10).mean, -0.1 * 0.2);
+  EXPECT_GT(restitution_error("symplectic_euler", "half_step", 0.97, 10).worst, 0.005 * 0.97);
 }
 
+// Second order, in the mean and the worst phase, from t_c/200 to t_c/800
+// (at e = 0.2 coarser steps are not yet in the asymptotic range: its worst
+// phase is still 6.4e-3 at t_c/100, then 2.1e-5 at t_c/200).
 TEST(ContactOrder, TheExtrapolatedDashpotIsSecondOrder) {
   for (const char* integrator : {"symplectic_euler", "velocity_verlet"})
-    for (double e : {0.2, 0.6, 0.97}) {
-      const double p = order(integrator, "extrapolated", e);
-      EXPECT_GT(p, 1.85) << integrator << " e = " << e;
-      EXPECT_LT(p, 2.15) << integrator << " e = " << e;
-    }
-  // Where the damping is strong it pays from t_c/50 (worst phase): e = 0.2
-  // 3.7e-4 against 1.4e-2, e = 0.6 7.2e-4 against 7.8e-3. At e = 0.97 the
-  // lag is a small part of the error, which is second order for both
-  // (1.6e-5 at t_c/100 either way); at t_c/10 the half-step dashpot's is
-  // the smaller there (docs/accuracy.md).
-  for (double e : {0.2, 0.6})
-    EXPECT_LT(restitution_error("symplectic_euler", "extrapolated", e, 50).worst,
-              0.2 * restitution_error("symplectic_euler", "half_step", e, 50).worst)
-        << "e = " << e;
+    for (double e : {0.2, 0.6, 0.97})
+      for (bool worst : {false, true}) {
+        const double p = order(integrator, "extrapolated", e, 200, worst);
+        EXPECT_GT(p, 1.85) << integrator << " e = " << e << (worst ? " (worst phase)" : " (mean)");
+        EXPECT_LT(p, 2.15) << integrator << " e = " << e << (worst ? " (worst phase)" : " (mean)");
+      }
+  // Where the damping is strong it pays in the worst phase: e = 0.6 from
+  // t_c/50 (7.2e-4 against 7.9e-3), e = 0.2 from t_c/200 (2.1e-5 against
+  // 3.6e-3; at t_c/50 1.3e-2 against 1.4e-2). At e = 0.97 the half-step
+  // dashpot's mean is already small (docs/accuracy.md).
+  EXPECT_LT(restitution_error("symplectic_euler", "extrapolated", 0.6, 50).worst,
+            0.2 * restitution_error("symplectic_euler", "half_step", 0.6, 50).worst);
+  EXPECT_LT(restitution_error("symplectic_euler", "extrapolated", 0.2, 200).worst,
+            0.2 * restitution_error("symplectic_euler", "half_step", 0.2, 200).worst);
 }
