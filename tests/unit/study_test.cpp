@@ -135,3 +135,17 @@ TEST(Study, TheMixingErrorIsTheRmsDifferenceOfTheSeries) {
   EXPECT_NE(again.out.find("2 already done"), std::string::npos) << again.out;
   EXPECT_EQ(read_table(d.path() / "st/study.csv")[1].at("mixing_rms"), t[1].at("mixing_rms"));
 }
+
+// A scene without a series has nothing to compare: the study says what it
+// needs instead of failing on a missing file.
+TEST(Study, ASceneWithoutASeriesIsToldWhatItNeeds) {
+  TempDir d;
+  std::string scene = kOscillator;
+  scene.erase(scene.find("  series:"));
+  std::ofstream(d.path() / "osc.yaml") << scene;
+  auto r = run_cli("study osc.yaml --output st --jobs 2 --vary simulation.time_step=1e-7,2e-7", d.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("wrote no series.csv: a study compares time series, so the scene needs a scalar_series"),
+            std::string::npos)
+      << r.out << r.err;
+}

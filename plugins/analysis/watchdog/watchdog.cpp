@@ -72,6 +72,11 @@ class Watchdog final : public Component {
       std::ostringstream s;
       s << "watchdog stopped the run at step " << ctx.step << " (t = " << number_text(ctx.time) << " s): " << what
         << ". Likely cause: " << cause;
+      // With gas the gas forces move the particles too, and a gas solver
+      // near its limits shows the same symptoms as a contact problem.
+      if (ctx.state.gas.active)
+        s << "; or, with the gas, the gas forces (the gas solver's courant diagnostic in the series says how close "
+             "its step was to its limit; try a lower `every`)";
       throw RunError(s.str());
     };
     double ek = 0, mass = 0;
