@@ -27,9 +27,11 @@
     render.py study STUDY_DIR [--error COLUMN] [--out FILE]
         a study's error against cost (granflow study): wall time against
         the RMS difference of the mixing index from point 0 (or --error,
-        a column of STUDY_DIR/study.csv), log axes, the Pareto front joined
-        and marked, each point labelled with its settings; point 0 (error
-        0) drawn at the bottom edge. Default STUDY_DIR/study.png.
+        a column of STUDY_DIR/study.csv), log axes (wall time linear when
+        it spans less than a decade), the Pareto front of that error joined
+        and marked (its points named on stderr), each point labelled with
+        its settings; point 0 (error 0) drawn at the bottom edge. Default
+        STUDY_DIR/study.png.
 
 Pictures go to RUN_DIR/pictures/ (phase: the first RUN_DIR's parent folder,
 phase.png) unless --out says otherwise; each path written is printed.
@@ -373,6 +375,9 @@ def cmd_study(a):
         pts.append((cost, err, r["pareto"] == "yes", label, r.get("same_outcome", "")))
     if not pts:
         raise Failure(f"{table}: no finished point with a {a.error}")
+    # The front for the error drawn (study.csv marks it for mixing_rms).
+    pts = [(c, e, not any(c2 <= c and e2 <= e and (c2 < c or e2 < e) for c2, e2, *_ in pts), l, s)
+           for c, e, _, l, s in pts]
     positive = [e for _, e, _, _, _ in pts if e > 0]
     floor = min(positive) / 3 if positive else 1e-6
     fig, ax = plt.subplots(figsize=(7, 4.8), dpi=a.dpi)
@@ -383,7 +388,11 @@ def cmd_study(a):
         marker = "o" if same != "no" else "x"
         ax.scatter([cost], [max(err, floor)], marker=marker, s=60, color="#d62728" if on else "#7f7f7f", zorder=3)
         ax.annotate(label, (cost, max(err, floor)), textcoords="offset points", xytext=(5, 5), fontsize=7)
-    ax.set_xscale("log")
+    # A log axis for wall times spread over a decade or more; within one
+    # decade matplotlib's log axis labels every minor tick, overlapping.
+    costs = [c for c, *_ in pts]
+    if max(costs) >= 10 * min(costs):
+        ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("wall time [s]")
     ax.set_ylabel(f"{a.error} against point 0 (point 0 drawn at {floor:.2g})")
@@ -391,6 +400,8 @@ def cmd_study(a):
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     target = a.out or os.path.join(a.study_dir, "study.png")
+    on_front = sorted((c, l) for c, _, on, l, _ in pts if on)
+    print(f"Pareto front of {a.error} against wall time: " + "; ".join(l for _, l in on_front), file=sys.stderr)
     fig.savefig(target)
     plt.close(fig)
     print(target)

@@ -121,6 +121,23 @@ with tempfile.TemporaryDirectory() as tmp:
     check("f = 55 Hz, Gamma = 11: top" in p.stdout, "Gamma and f from the scene, outcome from the summary: " + p.stdout)
     check("f = 130 Hz, Gamma = 10" in p.stdout, "Gamma from the amplitude: A (2 pi f)^2 / g = 10.0")
 
+    # A study's table (as granflow study writes it, its Pareto column for
+    # mixing_rms): drawn for another error column, the front is that
+    # column's: every=24 (cheapest) and every=6 (closest); every=12 is
+    # beaten by every=24 on both (and study.csv's own column says otherwise).
+    sdir = os.path.join(tmp, "study")
+    os.makedirs(sdir)
+    with open(os.path.join(sdir, "study.csv"), "w") as fh:
+        fh.write("point,components.gas.every,status,wall_s,particle_steps_per_s,max_overlap,energy_rms,mixing_rms,"
+                 "height_rms_bronze,probe_e,probe_e_error,outcome,same_outcome,pareto\n"
+                 "0_every=6,\"6\",done,300,1e7,0.18,0,0,0,0.97,0,mixed,yes,yes\n"
+                 "1_every=12,\"12\",done,280,1e7,0.15,0.02,0.0001,0.005,0.97,0,mixed,yes,yes\n"
+                 "2_every=24,\"24\",done,270,1e7,0.17,0.02,0.0006,0.002,0.97,0,mixed,no,no\n")
+    p = run(["/usr/bin/python3", render, "study", sdir, "--error", "height_rms_bronze"])
+    check(p.returncode == 0 and os.path.isfile(os.path.join(sdir, "study.png")), "render.py study")
+    check("Pareto front of height_rms_bronze against wall time: every=24; every=6" in p.stderr,
+          "the front is the drawn column's: " + p.stderr.strip())
+
     p = run(["/usr/bin/python3", render, "snapshots", os.path.join(tmp, "nothing")])
     check(p.returncode == 1 and p.stderr.startswith("render.py: error: ") and p.stderr.count("\n") == 1,
           "a missing run folder: one error line: " + p.stderr.strip())
