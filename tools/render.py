@@ -372,6 +372,8 @@ def cmd_study(a):
         except ValueError:
             continue  # a point that did not finish
         label = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in axes)
+        if len(label) > 32:  # (linked keys make long labels that squeeze the plot)
+            label = label[:31] + "..."
         pts.append((cost, err, r["pareto"] == "yes", label, r.get("same_outcome", "")))
     if not pts:
         raise Failure(f"{table}: no finished point with a {a.error}")
