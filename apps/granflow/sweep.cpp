@@ -39,6 +39,13 @@ namespace granflow {
 
 namespace fs = std::filesystem;
 
+namespace {
+std::string trimmed(const std::string& v) {
+  const auto b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+  return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+}
+}  // namespace
+
 std::vector<std::string> split_sweep_values(const std::string& values) {
   std::vector<std::string> out;
   std::string cur;
@@ -61,10 +68,7 @@ std::vector<std::string> split_sweep_values(const std::string& values) {
     cur += c;
   }
   out.push_back(cur);
-  for (auto& v : out) {
-    const auto b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
-    v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
-  }
+  for (auto& v : out) v = trimmed(v);
   return out;
 }
 
@@ -330,10 +334,7 @@ std::vector<std::string> split_at(const std::string& s, char sep) {
       out.emplace_back();
     else
       out.back() += c;
-  for (auto& v : out) {
-    const auto b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
-    v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
-  }
+  for (auto& v : out) v = trimmed(v);
   return out;
 }
 

@@ -768,6 +768,19 @@ TEST(GasDrag, EveryClosureIsFiniteAndContinuousOverTheWholeVoidageRange) {
   }
 }
 
+namespace {
+// n glass spheres on a cubic lattice of the given pitch, nx by ny a layer,
+// the first centre at (x0, y0, z0): particle_list entries.
+std::string glass_lattice(int n, int nx, int ny, const char* radius, double x0, double y0, double z0, double pitch) {
+  std::string particles;
+  for (int k = 0; k < n; ++k)
+    particles += std::string("      - {species: glass, radius: ") + radius + ", position: [" +
+                 sci(x0 + pitch * (k % nx)) + ", " + sci(y0 + pitch * ((k / nx) % ny)) + ", " +
+                 sci(z0 + pitch * (k / (nx * ny))) + "]}\n";
+  return particles;
+}
+}  // namespace
+
 // The gas at 100 bar (SPEC §6: the segregation stronger than at 1 bar), in a
 // box shaken at 55 Hz, Gamma 11, with a small bed: the gas is 100 times
 // denser, so its viscous limit 100 times longer and its drag far larger; the
@@ -777,10 +790,7 @@ TEST(GasDrag, EveryClosureIsFiniteAndContinuousOverTheWholeVoidageRange) {
 // gas 0.12 m/s with the box at 0.10 m/s, particles 0.031 m/s, pressures
 // within 4 Pa of 1e7 Pa, the mass to round-off).
 TEST(GasSolver, HundredBarInAShakenBoxStaysBounded) {
-  std::string particles;
-  for (int k = 0; k < 48; ++k)
-    particles += "      - {species: glass, radius: 55 um, position: [" + sci(0.12e-3 + 0.111e-3 * (k % 4)) + ", " +
-                 sci(0.12e-3 + 0.111e-3 * ((k / 4) % 4)) + ", " + sci(0.0556e-3 + 0.111e-3 * (k / 16)) + "]}\n";
+  const std::string particles = glass_lattice(48, 4, 4, "55 um", 0.12e-3, 0.12e-3, 0.0556e-3, 0.111e-3);
   auto b = gftest::build(
       "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
       "species: {glass: {density: 2525 kg/m^3}}\n"
@@ -835,10 +845,7 @@ TEST(GasSolver, HundredBarInAShakenBoxStaysBounded) {
 // bounded (issue 15 item 4; measured: gas 0.20 m/s, particles 0.21 m/s,
 // the highest centre 21 mm up).
 TEST(GasSolver, TwoMillimetreParticlesInAShakenBoxStayBounded) {
-  std::string particles;
-  for (int k = 0; k < 48; ++k)
-    particles += "      - {species: glass, radius: 1 mm, position: [" + sci(2.2e-3 + 2.02e-3 * (k % 4)) + ", " +
-                 sci(2.2e-3 + 2.02e-3 * ((k / 4) % 4)) + ", " + sci(1.01e-3 + 2.02e-3 * (k / 16)) + "]}\n";
+  const std::string particles = glass_lattice(48, 4, 4, "1 mm", 2.2e-3, 2.2e-3, 1.01e-3, 2.02e-3);
   auto b = gftest::build(
       "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
       "species: {glass: {density: 2525 kg/m^3}}\n"
@@ -883,10 +890,7 @@ TEST(GasSolver, TwoMillimetreParticlesInAShakenBoxStayBounded) {
 // fastest gas in a cell open less than 5%, 0.39 m/s folded, 1.40 m/s as
 // before (the box's peak speed 0.31 m/s); anywhere, 1.74 m/s either way.
 TEST(GasSolver, SliversUnderAHalfCoveredFloorStayCalm) {
-  std::string particles;
-  for (int k = 0; k < 360; ++k)
-    particles += "      - {species: glass, radius: 55 um, position: [" + sci(0.0556e-3 + 0.111e-3 * (k % 6)) + ", " +
-                 sci(0.0556e-3 + 0.111e-3 * ((k / 6) % 5)) + ", " + sci(0.0556e-3 + 0.111e-3 * (k / 30)) + "]}\n";
+  const std::string particles = glass_lattice(360, 6, 5, "55 um", 0.0556e-3, 0.0556e-3, 0.0556e-3, 0.111e-3);
   auto b = gftest::build(
       "simulation: {time_step: 2.08e-6 s, end_time: 1 s}\n"
       "species: {glass: {density: 2525 kg/m^3}}\n"
