@@ -19,63 +19,75 @@ void NeighborList::request_relative(double fraction) {
   fraction_ = std::max(fraction_, fraction);
 }
 
-// The list stays complete while every pair's displacements since the build
-// differ by at most the skin: a pair missing from it was r_i + r_j + skin
-// apart, so |x_ij(t)| >= r_i + r_j + skin - |dx_i - dx_j|. For any vector u,
-// |dx_i - dx_j| <= |dx_i - u| + |dx_j - u|, so it suffices that one u puts
-// every dx_i within skin/2 of it. Two are tried: u = 0 (each particle moved
-// less than skin/2: the classic rule) and u = the centre of the box around
-// all dx_i. The second keeps the list while the bed moves as a whole (with
-// the vibrating floor, falling after a throw), where the classic rule
-// rebuilds every ~10 steps for motion that changes no distance (measured on
-// the reference bed: at the classic rule's rebuilds the dx_i lay within 0.22
-// to 0.5 skin of the centre). Min, max and the maxima are exact in any order,
-// so the decision is the same at every thread count.
+void NeighborList::allow_growth(double factor) {
+  if (!(factor >= 1)) throw std::logic_error("neighbour skin growth must be >= 1");
+  growth_ = std::max(growth_, factor);
+}
+
+// The list stays complete while, for one vector u, every particle's
+// displacement since the build lies within its half-skin h_i of u: a pair
+// missing from it was r_i + r_j + h_i + h_j apart, and
+// |dx_i - dx_j| <= |dx_i - u| + |dx_j - u| <= h_i + h_j. Two u are tried:
+// u = 0 (each particle moved less than h_i: the classic rule) and u = the
+// centre of the box around the slow particles' dx_i (those at skin/2; all of
+// them with fixed skins). The second keeps the list while the bed moves as a
+// whole (with the vibrating floor, falling after a throw), where the classic
+// rule rebuilds every ~10 steps for motion that changes no distance
+// (measured on the reference bed: at the classic rule's rebuilds the dx_i
+// lay within 0.22 to 0.5 skin of the centre); the fast particles, whose
+// h_i is sized to their speed relative to the mean, do not pull the centre
+// off the bed. Min, max and the maxima are exact in any order, so the
+// decision is the same at every thread count.
 bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   const std::size_t n = p.size();
-  if (x_at_build_.size() != n || builds_ == 0) return true;
+  if (x_at_build_.size() != n || half_skin_.size() != n || builds_ == 0) return true;
   if (n == 0) return false;
-  const double limit2 = 0.25 * skin_ * skin_;
   const Vec3* x = p.position();
   const Vec3* x0 = x_at_build_.data();
+  const double* h = half_skin_.data();
+  const double h0 = 0.5 * skin_;
   const int threads = blocks_wanted_, nb = n >= 4096 ? threads : 1;
   struct Part {
-    double max2 = 0;
-    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    double excess = -INFINITY;  // the largest |dx_i|^2 - h_i^2: > 0 where a particle used up its skin
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};  // slow dx_i
   };
   std::vector<Part> part(static_cast<std::size_t>(nb));
   parallel_blocks(nb, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, nb, b);
-    double m = 0, l0 = x[lo][0] - x0[lo][0], l1 = x[lo][1] - x0[lo][1], l2 = x[lo][2] - x0[lo][2];
-    double h0 = l0, h1 = l1, h2 = l2;
+    Part q;
+    double m = q.excess, l0 = q.lo[0], l1 = q.lo[1], l2 = q.lo[2], h0x = q.hi[0], h1 = q.hi[1], h2 = q.hi[2];
     for (std::size_t i = lo; i < hi; ++i) {  // no branch: vectorises
       const double d0 = x[i][0] - x0[i][0], d1 = x[i][1] - x0[i][1], d2 = x[i][2] - x0[i][2];
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2);
-      l0 = std::min(l0, d0), l1 = std::min(l1, d1), l2 = std::min(l2, d2);
-      h0 = std::max(h0, d0), h1 = std::max(h1, d1), h2 = std::max(h2, d2);
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+      const bool slow = h[i] <= h0;
+      l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
+      l2 = std::min(l2, slow ? d2 : INFINITY);
+      h0x = std::max(h0x, slow ? d0 : -INFINITY), h1 = std::max(h1, slow ? d1 : -INFINITY),
+      h2 = std::max(h2, slow ? d2 : -INFINITY);
     }
-    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0, h1, h2}};
+    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0x, h1, h2}};
   });
-  Part all = part[0];
+  Part all;
   for (const Part& q : part) {
-    all.max2 = std::max(all.max2, q.max2);
+    all.excess = std::max(all.excess, q.excess);
     for (int d = 0; d < 3; ++d) all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
   }
-  if (!(all.max2 > limit2)) return false;  // every particle within skin/2 of where it was built
+  if (!(all.excess > 0)) return false;  // every particle within its half-skin of where it was built
   const double c0 = 0.5 * (all.lo[0] + all.hi[0]), c1 = 0.5 * (all.lo[1] + all.hi[1]),
                c2 = 0.5 * (all.lo[2] + all.hi[2]);
-  if (!std::isfinite(c0 + c1 + c2)) return true;  // a particle flew off to infinity: rebuild, as before
+  // No slow particle, or one flew off to infinity: rebuild, as before.
+  if (!std::isfinite(c0 + c1 + c2)) return true;
   std::vector<double> far(static_cast<std::size_t>(nb), 0);
   parallel_blocks(nb, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, nb, b);
-    double m = 0;
+    double m = -INFINITY;
     for (std::size_t i = lo; i < hi; ++i) {
       const double d0 = x[i][0] - x0[i][0] - c0, d1 = x[i][1] - x0[i][1] - c1, d2 = x[i][2] - x0[i][2] - c2;
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2);
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
     }
     far[static_cast<std::size_t>(b)] = m;
   });
-  return *std::max_element(far.begin(), far.end()) > limit2;
+  return *std::max_element(far.begin(), far.end()) > 0;
 }
 
 // The linked-cell grid over the particles' bounding box: cells at least as
@@ -173,6 +185,8 @@ bool NeighborList::prepare(const ParticleArrays& p) {
   ++builds_;
   if (n < 2) {
     x_at_build_.assign(p.position(), p.position() + n);
+    half_skin_.assign(n, 0.5 * skin_);
+    fast_list_.clear();
     cut_blocks(n);
     return false;
   }
@@ -209,6 +223,8 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
   const double* r = p.radius();
   const double skin = skin_;
   x_at_build_.assign(x, x + n);
+  assign_half_skins(p);
+  const std::uint8_t* fast = fast_.data();
   const bool sorted = std::is_sorted(cell_of.begin(), cell_of.end());
 
   const std::int64_t ncell = grid.count();
@@ -242,6 +258,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     std::array<std::pair<std::uint32_t, std::uint32_t>, 14> ranges;
     for (std::size_t a = lo; a < hi; ++a) {
       const std::uint32_t i = items[a];
+      if (fast[i]) continue;  // add_fast_pairs finds its pairs
       const Vec3 xi = x[i];
       const double ri = r[i] + skin;
       // The item ranges to search: the rest of i's own cell, then the forward cells.
@@ -266,7 +283,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
           const std::uint32_t j = sorted ? e : items[e];
           const double cut = ri + r[j];
           out[found] = j;
-          found += (xi - x[j]).squaredNorm() < cut * cut;
+          found += static_cast<std::size_t>(((xi - x[j]).squaredNorm() < cut * cut) & (fast[j] == 0));
         }
       if (lf.size() < found) lf.resize(ls.size());
       for (std::size_t k = first_found; k < found; ++k) {  // (i, j) with i < j
@@ -287,6 +304,8 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     std::copy(local_second_[b].begin(), local_second_[b].end(), second_.begin() + static_cast<std::ptrdiff_t>(at));
     at += local_first_[b].size();
   }
+  add_fast_pairs(p, grid, sorted);
+  total = first_.size();
   if (!sorted) {  // particles not in cell order: put the pairs in (i, j) order
     std::vector<std::uint64_t> key(total);
     for (std::size_t k = 0; k < total; ++k) key[k] = (std::uint64_t{first_[k]} << 32) | second_[k];
@@ -297,6 +316,95 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     }
   }
   cut_blocks(n);
+}
+
+// The half-skins of the particles in their order at this build (the header
+// says how they are sized). The mean velocity is summed in particle order,
+// so the skins are the same run to run.
+void NeighborList::assign_half_skins(const ParticleArrays& p) {
+  const std::size_t n = p.size();
+  const double h0 = 0.5 * skin_, hmax = growth_ * h0;
+  half_skin_.assign(n, h0);
+  fast_.assign(n, 0);
+  fast_list_.clear();
+  if (!(growth_ > 1) || !(lifetime_ > 0) || n == 0) return;
+  const Vec3* v = p.velocity();
+  Vec3 mean = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) mean += v[i];
+  mean /= static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double want = (v[i] - mean).norm() * lifetime_;
+    if (!(want >= 2 * h0)) continue;  // slow (or not finite): the narrow skin lasts long enough
+    half_skin_[i] = std::min(want, hmax);
+    fast_[i] = 1;
+    fast_list_.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+// The pairs of the fast particles: each searches every cell within its
+// widest cut-off r_i + h_i + max_j (r_j + h_j), taking the slow particles and
+// the fast ones after it (each pair once). The pairs are sorted and merged
+// into the list, which keeps its (i, j) order.
+void NeighborList::add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted) {
+  if (fast_list_.empty()) return;
+  const std::size_t n = p.size();
+  const Vec3* x = p.position();
+  const double* r = p.radius();
+  const double* h = half_skin_.data();
+  const std::uint8_t* fast = fast_.data();
+  double reach = 0;
+  for (std::size_t j = 0; j < n; ++j) reach = std::max(reach, r[j] + h[j]);
+  const std::size_t nf = fast_list_.size();
+  const int threads = blocks_wanted_, nb = nf >= 256 ? threads : 1;
+  std::vector<std::vector<std::uint64_t>> found(static_cast<std::size_t>(nb));
+  parallel_blocks(nb, threads, [&](int b) {
+    auto& out = found[static_cast<std::size_t>(b)];
+    const auto [lo, hi] = block_range(nf, nb, b);
+    for (std::size_t f = lo; f < hi; ++f) {
+      const std::uint32_t i = fast_list_[f];
+      const double ri = r[i] + h[i], R = ri + reach;
+      std::array<std::int64_t, 3> c0{}, c1{};
+      for (int d = 0; d < 3; ++d) {
+        Vec3 a = x[i], z = x[i];
+        a[d] -= R, z[d] += R;
+        c0[static_cast<std::size_t>(d)] = grid.coord(a, d);
+        c1[static_cast<std::size_t>(d)] = grid.coord(z, d);
+      }
+      for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
+        for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
+          for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) {
+            const auto q = static_cast<std::size_t>(grid.index(cx, cy, cz));
+            for (std::uint32_t e = cell_start_[q]; e < cell_start_[q + 1]; ++e) {
+              const std::uint32_t j = sorted ? e : cell_items_[e];
+              if (j == i || (fast[j] && j < i)) continue;
+              const double cut = ri + r[j] + h[j];
+              if ((x[i] - x[j]).squaredNorm() < cut * cut)
+                out.push_back((std::uint64_t{std::min(i, j)} << 32) | std::max(i, j));
+            }
+          }
+    }
+  });
+  std::vector<std::uint64_t> extra;
+  for (const auto& part : found) extra.insert(extra.end(), part.begin(), part.end());
+  std::sort(extra.begin(), extra.end());
+  // Merged from the back into the grown arrays: both sequences are in (i, j) order.
+  std::size_t a = first_.size(), e = extra.size(), w = a + e;
+  first_.resize(w);
+  second_.resize(w);
+  while (e > 0) {
+    const std::uint64_t key = extra[e - 1];
+    const bool take_extra = a == 0 || key > ((std::uint64_t{first_[a - 1]} << 32) | second_[a - 1]);
+    --w;
+    if (take_extra) {
+      first_[w] = static_cast<std::uint32_t>(key >> 32);
+      second_[w] = static_cast<std::uint32_t>(key & 0xffffffffu);
+      --e;
+    } else {
+      first_[w] = first_[a - 1];
+      second_[w] = second_[a - 1];
+      --a;
+    }
+  }
 }
 
 // Blocks of about equal pair counts, cut where the first particle changes.
@@ -326,7 +434,7 @@ void NeighborList::cut_blocks(std::size_t n) {
 
 void NeighborList::restore(double skin, double fraction, std::int64_t builds, std::vector<std::uint32_t> first,
                            std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build,
-                           std::size_t particles) {
+                           std::vector<double> half_skins, std::size_t particles) {
   if (first.size() != second.size()) throw std::logic_error("neighbour restore: pair arrays of different lengths");
   skin_ = skin;
   fraction_ = fraction;
@@ -334,6 +442,12 @@ void NeighborList::restore(double skin, double fraction, std::int64_t builds, st
   first_ = std::move(first);
   second_ = std::move(second);
   x_at_build_ = std::move(positions_at_build);
+  if (half_skins.empty()) half_skins.assign(x_at_build_.size(), 0.5 * skin_);
+  half_skin_ = std::move(half_skins);
+  fast_.assign(half_skin_.size(), 0);
+  fast_list_.clear();
+  for (std::size_t i = 0; i < half_skin_.size(); ++i)
+    if (half_skin_[i] > 0.5 * skin_) fast_[i] = 1, fast_list_.push_back(static_cast<std::uint32_t>(i));
   cut_blocks(particles);  // the blocks follow from the pairs and the thread count, as after a build
 }
 

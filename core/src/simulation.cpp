@@ -39,6 +39,10 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
   if (options_.threads >= 0) settings_.threads = options_.threads;
   if (settings_.threads == 0) settings_.threads = hardware_threads();
   state_.neighbors.set_blocks(settings_.threads);
+  // A fast particle's skin is sized to last this many steps at its speed
+  // (granflow/neighbors.hpp; the choice is measured in docs/performance.md).
+  constexpr double kFastSkinLifetimeSteps = 50;
+  state_.neighbors.set_lifetime(kFastSkinLifetimeSteps * settings_.time_step);
   RunInfo& info = settings_.run_info;  // before the components are built: their constructors see it
   info.scenario_file = fs::absolute(scenario.file).lexically_normal().string();
   info.scenario_text = scenario_text_;

@@ -141,6 +141,7 @@ CheckpointData Simulation::capture() {
   w.put("neighbors/first", std::vector<std::uint32_t>(nl.first(), nl.first() + nl.size()));
   w.put("neighbors/second", std::vector<std::uint32_t>(nl.second(), nl.second() + nl.size()));
   w.put("neighbors/positions_at_build", flat(nl.positions_at_build().data(), nl.positions_at_build().size()), 3);
+  w.put("neighbors/half_skins", nl.half_skins());
   w.put("neighbors/skin", nl.skin());
   w.put("neighbors/skin_fraction", nl.skin_fraction());
   w.put("neighbors/builds", nl.builds());
@@ -438,8 +439,18 @@ void Simulation::restore(const fs::path& file) {
     if (first.size() != second.size()) throw core.error("the neighbour list's pair arrays differ in length");
     for (std::size_t k = 0; k < first.size(); ++k)
       if (first[k] >= n || k >= second.size() || second[k] >= n) throw core.error("a neighbour pair names no particle");
+    // Absent in checkpoints from before adaptive skins: every particle had skin/2.
+    std::vector<double> half_skins;
+    if (core.has("neighbors/half_skins")) {
+      half_skins = core.numbers("neighbors/half_skins");
+      if (half_skins.size() != x.size())
+        throw core.error("the neighbour list's half-skins and positions differ in length");
+      for (double h : half_skins)
+        if (!(h > 0) || !std::isfinite(h)) throw core.error("a neighbour half-skin is not a positive number");
+    }
     state_.neighbors.restore(core.number("neighbors/skin"), core.number("neighbors/skin_fraction"),
-                             core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x), n);
+                             core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x),
+                             std::move(half_skins), n);
   }
   {
     auto first = core.indices("contact_history/first"), second = core.indices("contact_history/second");

@@ -247,3 +247,143 @@ TEST(Neighbors, PositionsNotFiniteOrFurtherApartThanADoubleHoldsStillBuild) {
   EXPECT_EQ(nl.second()[0], 1u);
   EXPECT_EQ(nl.spatial_order(p).size(), std::size(x));
 }
+
+namespace {
+// Pairs within each pair's own cut-off r_i + r_j + h_i + h_j, the half-skins
+// the list chose at its build.
+std::set<std::pair<std::uint32_t, std::uint32_t>> brute_adaptive(const ParticleArrays& p, const NeighborList& nl) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  const auto& h = nl.half_skins();
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double cut = p.radius()[i] + p.radius()[j] + h[i] + h[j];
+      if ((p.position()[i] - p.position()[j]).squaredNorm() < cut * cut) s.insert({i, j});
+    }
+  return s;
+}
+// A dense random bed at rest with one particle in ten moving at 0.2 to 2 m/s.
+void with_fast_tenth(ParticleArrays& p, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), speed(0.2, 2);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity()[i] = Vec3(u(rng), u(rng), u(rng)) * 1e-3;
+    if (i % 10 == 3) p.velocity()[i] = Vec3(u(rng), u(rng), u(rng)).normalized() * speed(rng);
+  }
+}
+}  // namespace
+
+// Adaptive skins: a fast particle's half-skin is its speed relative to the
+// mean times the lifetime, capped at growth x skin/2; the slow ones keep
+// skin/2. The list holds exactly the pairs within r_i + r_j + h_i + h_j,
+// each once, in (i, j) order, with the particles in cell order (the fast
+// pairs merged into the list) or not (sorted at the end), on 1 and 3 blocks.
+TEST(Neighbors, AdaptiveSkinsListExactlyThePairsWithinEachPairsOwnCutOff) {
+  for (bool sort_first : {false, true})
+    for (int blocks : {1, 3}) {
+      ParticleArrays p;
+      random_particles(p, 5000, 2e-3, 11);
+      with_fast_tenth(p, 12);
+      NeighborList nl;
+      nl.request(20e-6);
+      nl.allow_growth(4);
+      nl.set_lifetime(3e-5);  // fast from 0.67 m/s (20 um, twice skin/2), capped from 1.33 m/s (40 um)
+      nl.set_blocks(blocks);
+      if (sort_first)
+        nl.sort_and_build(p, [&](const std::vector<std::uint32_t>& order) { p.permute(order); });
+      else
+        nl.build(p);
+      const auto& h = nl.half_skins();
+      ASSERT_EQ(h.size(), p.size());
+      std::size_t capped = 0, between = 0;
+      for (double hi : h) {
+        ASSERT_GE(hi, 10e-6);
+        ASSERT_LE(hi, 40e-6 * (1 + 1e-15));
+        capped += hi >= 40e-6 * (1 - 1e-15);
+        between += hi > 20e-6 && hi < 39e-6;
+      }
+      EXPECT_GT(capped, 20u);
+      EXPECT_GT(between, 100u);
+      EXPECT_GT(nl.fast_particles(), 200u);
+      EXPECT_LT(nl.fast_particles(), 500u);  // only the fast tenth
+      std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+      for (std::size_t k = 0; k < nl.size(); ++k) {
+        if (k > 0) {
+          ASSERT_TRUE(nl.first()[k - 1] < nl.first()[k] ||
+                      (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]));
+        }
+        got.insert({nl.first()[k], nl.second()[k]});
+      }
+      EXPECT_EQ(got.size(), nl.size());
+      EXPECT_EQ(got, brute_adaptive(p, nl)) << "sorted " << sort_first << ", " << blocks << " blocks";
+    }
+}
+
+// Fast particles flying through and above a lattice that sits just outside
+// the cut-off and jitters: at every step without a rebuild every touching
+// pair is listed, and the adaptive skins rebuild far less often than fixed
+// ones, which the fast particles use up in a few steps.
+TEST(Neighbors, AdaptiveSkinsNeverMissATouchingPairAndRebuildLessOften) {
+  const double skin = 20e-6, R = 50e-6, a = 2 * R + 1.02 * skin, dt = 1e-6;
+  auto run = [&](double growth) {
+    ParticleArrays p;
+    p.resize(1100);
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> u(-1, 1), pos(0, 10 * a);
+    for (std::size_t i = 0; i < 1000; ++i)
+      p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    for (std::size_t i = 1000; i < p.size(); ++i) {  // a granular gas, partly inside the lattice
+      p.position()[i] = Vec3(pos(rng), pos(rng), 0.5 * pos(rng) + 8 * a);
+      p.velocity()[i] = Vec3(u(rng), u(rng), u(rng)).normalized() * 1.0;
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) p.radius()[i] = R;
+    NeighborList nl;
+    nl.request(skin);
+    nl.allow_growth(growth);
+    nl.set_lifetime(50 * dt);
+    nl.build(p);
+    std::normal_distribution<double> jitter(0, 0.3e-6);
+    int rebuilds = 0;
+    std::size_t touching = 0;
+    for (int step = 0; step < 300; ++step) {
+      for (std::size_t i = 0; i < p.size(); ++i)
+        p.position()[i] += p.velocity()[i] * dt + Vec3(jitter(rng), jitter(rng), jitter(rng));
+      if (nl.needs_rebuild(p)) {
+        nl.build(p);
+        ++rebuilds;
+        continue;
+      }
+      const auto [missing, touch] = missing_touching_pairs(nl, p);
+      EXPECT_EQ(missing, 0u) << "step " << step;
+      touching += touch;
+    }
+    EXPECT_GT(touching, 0u);
+    return rebuilds;
+  };
+  const int fixed = run(1), adaptive = run(4);
+  std::cout << "rebuilds: fixed skins " << fixed << ", adaptive " << adaptive << "\n";
+  EXPECT_GT(fixed, 25);  // 1 m/s uses half of a 20 um skin in 10 steps
+  EXPECT_LT(adaptive * 2.5, fixed);
+}
+
+// A checkpoint's half-skins come back with the list (restore); an old
+// checkpoint without them gets skin/2 for every particle.
+TEST(Neighbors, RestoreKeepsTheHalfSkinsOrGivesSkinHalfToAll) {
+  ParticleArrays p;
+  random_particles(p, 2000, 2e-3, 14);
+  with_fast_tenth(p, 15);
+  NeighborList nl;
+  nl.request(20e-6);
+  nl.allow_growth(4);
+  nl.set_lifetime(2e-5);
+  nl.build(p);
+  ASSERT_GT(nl.fast_particles(), 0u);
+  std::vector<std::uint32_t> first(nl.first(), nl.first() + nl.size()), second(nl.second(), nl.second() + nl.size());
+  NeighborList back;
+  back.restore(nl.skin(), 0, nl.builds(), first, second, nl.positions_at_build(), nl.half_skins(), p.size());
+  EXPECT_EQ(back.half_skins(), nl.half_skins());
+  EXPECT_EQ(back.fast_particles(), nl.fast_particles());
+  NeighborList old;
+  old.restore(nl.skin(), 0, nl.builds(), first, second, nl.positions_at_build(), {}, p.size());
+  EXPECT_EQ(old.half_skins(), std::vector<double>(p.size(), 10e-6));
+  EXPECT_EQ(old.fast_particles(), 0u);
+}

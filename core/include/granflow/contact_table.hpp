@@ -91,6 +91,12 @@ template <class Input>
 ParamSchema LawParameters<Input>::component_schema() const {
   ParamSchema s = schema_;
   s.number("skin", "m").above(0).describe("neighbour-list skin (default: 0.2 of the largest particle diameter)");
+  s.number("skin_growth")
+      .default_number(kDefaultSkinGrowth)
+      .at_least(1)
+      .at_most(16)
+      .describe(
+          "the most a fast particle's skin grows, as a multiple of skin (1: every skin fixed; docs/performance.md)");
   add_pair_and_wall_lists(s, overrides());
   return s;
 }

@@ -1,9 +1,18 @@
 // Neighbour search: linked cells build a Verlet list of candidate pairs with a
-// skin. The cut-off is r_i + r_j + skin per pair, so a pair missing from the
-// list was at least r_i + r_j + skin apart; the list is rebuilt before any
-// two particles' displacements since the build can differ by more than the
-// skin (every displacement within skin/2 of zero, or of their common centre:
-// needs_rebuild), so no missing pair can touch. Exact for polydisperse radii.
+// skin. Each particle has a half-skin h_i (skin/2 unless it moves fast, see
+// below); the cut-off is r_i + r_j + h_i + h_j per pair, so a pair missing
+// from the list was at least that far apart. The list is rebuilt before any
+// particle's displacement since the build, measured from zero or from the
+// slow particles' common centre, exceeds its h_i (needs_rebuild): then
+// |x_ij| >= r_i + r_j + h_i + h_j - |dx_i - u| - |dx_j - u| > r_i + r_j, and
+// no missing pair can touch. Exact for polydisperse radii.
+//
+// Adaptive skins: with growth g > 1 and a lifetime T, a particle whose speed
+// relative to the mean velocity is w_i gets h_i = min(w_i T, g skin/2) when
+// w_i T is at least twice skin/2 (the particles of a dilute granular gas
+// above a dense bed, which would use up a fixed skin in a few steps), skin/2
+// otherwise. Such "fast" particles search a wider neighbourhood of cells
+// at the build; the dense bed keeps its narrow skin and few candidates.
 //
 // The list is a half list (each pair once, i < j in array order), grouped by
 // i in ascending order and j ascending within i, built in a fixed order
@@ -39,6 +48,16 @@ class NeighborList {
   void request_relative(double fraction);
   bool enabled() const { return skin_ > 0 || fraction_ > 0; }
   double skin() const { return skin_; }
+  // Adaptive skins (above): a fast particle's half-skin may grow to `factor`
+  // times skin/2 (a larger request wins; 1, the default, keeps every skin
+  // fixed), sized to last `seconds` at its speed (0: fixed skins).
+  void allow_growth(double factor);
+  double growth() const { return growth_; }
+  void set_lifetime(double seconds) { lifetime_ = seconds; }
+  double lifetime() const { return lifetime_; }
+  // Each particle's half-skin at the last build, and how many were fast.
+  const std::vector<double>& half_skins() const { return half_skin_; }
+  std::size_t fast_particles() const { return fast_list_.size(); }
   // The number of blocks (= threads) the list is cut into at each build.
   void set_blocks(int blocks) { blocks_wanted_ = blocks < 1 ? 1 : blocks; }
   int blocks_wanted() const { return blocks_wanted_; }
@@ -65,20 +84,28 @@ class NeighborList {
 
  public:
   // Checkpoints: the pairs and everything that decides when the next rebuild
-  // comes (the positions at the last build, the skin, the build count), and
-  // their restore, which also cuts the blocks again for `particles` particles.
+  // comes (the positions and half-skins at the last build, the skin, the
+  // build count), and their restore, which also cuts the blocks again for
+  // `particles` particles. No half-skins (a checkpoint from before adaptive
+  // skins): skin/2 for every particle, as they were built.
   const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
   double skin_fraction() const { return fraction_; }
   void restore(double skin, double fraction, std::int64_t builds, std::vector<std::uint32_t> first,
-               std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build, std::size_t particles);
+               std::vector<std::uint32_t> second, std::vector<Vec3> positions_at_build, std::vector<double> half_skins,
+               std::size_t particles);
 
  private:
   struct Grid;
   bool prepare(const ParticleArrays& p);
   void build_with_cells(const ParticleArrays& p, const Grid& grid, const std::vector<std::uint32_t>& cell_of);
+  void assign_half_skins(const ParticleArrays& p);
+  void add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted);
   void cut_blocks(std::size_t n);
 
-  double skin_ = 0, fraction_ = 0;
+  double skin_ = 0, fraction_ = 0, growth_ = 1, lifetime_ = 0;
+  std::vector<double> half_skin_;
+  std::vector<std::uint8_t> fast_;
+  std::vector<std::uint32_t> fast_list_;
   int blocks_wanted_ = 1;
   std::vector<std::uint32_t> first_, second_;
   std::vector<Block> blocks_;
