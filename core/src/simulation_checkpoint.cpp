@@ -445,8 +445,11 @@ void Simulation::restore(const fs::path& file) {
       half_skins = core.numbers("neighbors/half_skins");
       if (half_skins.size() != x.size())
         throw core.error("the neighbour list's half-skins and positions differ in length");
+      // Between skin/2 and the largest growth (16, contact_table.hpp) times skin/2.
+      const double skin = core.number("neighbors/skin");
       for (double h : half_skins)
-        if (!(h > 0) || !std::isfinite(h)) throw core.error("a neighbour half-skin is not a positive number");
+        if (!(h >= 0.5 * skin && h <= 8 * skin))
+          throw core.error("a neighbour half-skin lies outside [skin/2, 8 skin] (skin " + number_text(skin) + " m)");
     }
     state_.neighbors.restore(core.number("neighbors/skin"), core.number("neighbors/skin_fraction"),
                              core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x),

@@ -518,6 +518,11 @@ TEST(RestartRefuses, CheckpointValuesTheStepsCannotTake) {
                  [](auto& v) { v[0] = std::numeric_limits<double>::quiet_NaN(); });
   });
   EXPECT_NE(e.find("particle 0's position, velocities, force or torque are not finite"), std::string::npos) << e;
+  // A half-skin beyond any growth would keep a stale list from ever being rebuilt.
+  e = refused([&] {
+    edit<double>(file, "neighbors/half_skins", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, [](auto& v) { v[0] = 1e300; });
+  });
+  EXPECT_NE(e.find("a neighbour half-skin lies outside [skin/2, 8 skin]"), std::string::npos) << e;
 }
 
 // The inputs with which the byte-level fuzzer made libhdf5 itself misbehave
