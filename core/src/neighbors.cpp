@@ -344,7 +344,8 @@ void NeighborList::assign_half_skins(const ParticleArrays& p) {
 // The pairs of the fast particles: each searches every cell within its
 // widest cut-off r_i + h_i + max_j (r_j + h_j), taking the slow particles and
 // the fast ones after it (each pair once). The pairs are sorted and merged
-// into the list, which keeps its (i, j) order.
+// into the list, which keeps its (i, j) order (or, when the particles are
+// not in cell order, appended: build_with_cells then sorts the whole list).
 void NeighborList::add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted) {
   if (fast_list_.empty()) return;
   const std::size_t n = p.size();
@@ -386,6 +387,13 @@ void NeighborList::add_fast_pairs(const ParticleArrays& p, const Grid& grid, boo
   });
   std::vector<std::uint64_t> extra;
   for (const auto& part : found) extra.insert(extra.end(), part.begin(), part.end());
+  if (!sorted) {  // the list is not in order yet: build_with_cells sorts it all next
+    for (const std::uint64_t key : extra) {
+      first_.push_back(static_cast<std::uint32_t>(key >> 32));
+      second_.push_back(static_cast<std::uint32_t>(key & 0xffffffffu));
+    }
+    return;
+  }
   std::sort(extra.begin(), extra.end());
   // Merged from the back into the grown arrays: both sequences are in (i, j) order.
   std::size_t a = first_.size(), e = extra.size(), w = a + e;
