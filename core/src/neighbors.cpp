@@ -24,72 +24,6 @@ void NeighborList::allow_growth(double factor) {
   growth_ = std::max(growth_, factor);
 }
 
-// The list stays complete while, for one vector u, every particle's
-// displacement since the build lies within its half-skin h_i of u: a pair
-// missing from it was r_i + r_j + h_i + h_j apart, and
-// |dx_i - dx_j| <= |dx_i - u| + |dx_j - u| <= h_i + h_j. Two u are tried:
-// u = 0 (each particle moved less than h_i: the classic rule) and u = the
-// centre of the box around the slow particles' dx_i (those at skin/2; all of
-// them with fixed skins). The second keeps the list while the bed moves as a
-// whole (with the vibrating floor, falling after a throw), where the classic
-// rule rebuilds every ~10 steps for motion that changes no distance
-// (measured on the reference bed: at the classic rule's rebuilds the dx_i
-// lay within 0.22 to 0.5 skin of the centre); the fast particles, whose
-// h_i is sized to their speed relative to the mean, do not pull the centre
-// off the bed. Min, max and the maxima are exact in any order, so the
-// decision is the same at every thread count.
-bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
-  const std::size_t n = p.size();
-  if (x_at_build_.size() != n || half_skin_.size() != n || builds_ == 0) return true;
-  if (n == 0) return false;
-  const Vec3* x = p.position();
-  const Vec3* x0 = x_at_build_.data();
-  const double* h = half_skin_.data();
-  const double h0 = 0.5 * skin_;
-  const int threads = blocks_wanted_, nb = n >= 4096 ? threads : 1;
-  struct Part {
-    double excess = -INFINITY;  // the largest |dx_i|^2 - h_i^2: > 0 where a particle used up its skin
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};  // slow dx_i
-  };
-  std::vector<Part> part(static_cast<std::size_t>(nb));
-  parallel_blocks(nb, threads, [&](int b) {
-    const auto [lo, hi] = block_range(n, nb, b);
-    Part q;
-    double m = q.excess, l0 = q.lo[0], l1 = q.lo[1], l2 = q.lo[2], h0x = q.hi[0], h1 = q.hi[1], h2 = q.hi[2];
-    for (std::size_t i = lo; i < hi; ++i) {  // no branch: vectorises
-      const double d0 = x[i][0] - x0[i][0], d1 = x[i][1] - x0[i][1], d2 = x[i][2] - x0[i][2];
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
-      const bool slow = h[i] <= h0;
-      l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
-      l2 = std::min(l2, slow ? d2 : INFINITY);
-      h0x = std::max(h0x, slow ? d0 : -INFINITY), h1 = std::max(h1, slow ? d1 : -INFINITY),
-      h2 = std::max(h2, slow ? d2 : -INFINITY);
-    }
-    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0x, h1, h2}};
-  });
-  Part all;
-  for (const Part& q : part) {
-    all.excess = std::max(all.excess, q.excess);
-    for (int d = 0; d < 3; ++d) all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
-  }
-  if (!(all.excess > 0)) return false;  // every particle within its half-skin of where it was built
-  const double c0 = 0.5 * (all.lo[0] + all.hi[0]), c1 = 0.5 * (all.lo[1] + all.hi[1]),
-               c2 = 0.5 * (all.lo[2] + all.hi[2]);
-  // No slow particle, or one flew off to infinity: rebuild, as before.
-  if (!std::isfinite(c0 + c1 + c2)) return true;
-  std::vector<double> far(static_cast<std::size_t>(nb), 0);
-  parallel_blocks(nb, threads, [&](int b) {
-    const auto [lo, hi] = block_range(n, nb, b);
-    double m = -INFINITY;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double d0 = x[i][0] - x0[i][0] - c0, d1 = x[i][1] - x0[i][1] - c1, d2 = x[i][2] - x0[i][2] - c2;
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
-    }
-    far[static_cast<std::size_t>(b)] = m;
-  });
-  return *std::max_element(far.begin(), far.end()) > 0;
-}
-
 // The linked-cell grid over the particles' bounding box: cells at least as
 // wide as the largest cut-off 2 r_max + skin, so the 27 surrounding cells hold
 // every candidate; widened if particles are spread so thinly that the cell
@@ -99,16 +33,16 @@ struct NeighborList::Grid {
   double cell = 1;
   std::array<std::int64_t, 3> dims{1, 1, 1};
 
-  Grid(const ParticleArrays& p, double skin) {
-    const std::size_t n = p.size();
-    const Vec3* x = p.position();
+  Grid() = default;
+  Grid(const ParticleArrays& p, double skin) : Grid(p.position(), p.radius(), p.size(), skin) {}
+  Grid(const Vec3* x, const double* radius, std::size_t n, double skin) {
     lo = n ? x[0] : Vec3::Zero();
     Vec3 hi = lo;
     double rmax = 0;
     for (std::size_t i = 0; i < n; ++i) {
       lo = lo.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
-      rmax = std::max(rmax, p.radius()[i]);
+      rmax = std::max(rmax, radius[i]);
     }
     cell = 2 * rmax + std::max(skin, 0.0);
     if (!(cell > 0) || !std::isfinite(cell)) cell = 1;
@@ -143,14 +77,187 @@ struct NeighborList::Grid {
     return static_cast<std::uint32_t>(index(coord(x, 0), coord(x, 1), coord(x, 2)));
   }
   std::vector<std::uint32_t> cells(const ParticleArrays& p, int threads) const {
-    std::vector<std::uint32_t> c(p.size());
-    const Vec3* x = p.position();
-    parallel_ranges(p.size(), threads, [&](std::size_t a, std::size_t b) {
+    return cells(p.position(), p.size(), threads);
+  }
+  std::vector<std::uint32_t> cells(const Vec3* x, std::size_t n, int threads) const {
+    std::vector<std::uint32_t> c(n);
+    parallel_ranges(n, threads, [&](std::size_t a, std::size_t b) {
       for (std::size_t i = a; i < b; ++i) c[i] = cell_of(x[i]);
     });
     return c;
   }
 };
+
+// The list stays complete while, for one vector u, every particle's
+// displacement since the build lies within its half-skin h_i of u: a pair
+// missing from it was r_i + r_j + h_i + h_j apart, and
+// |dx_i - dx_j| <= |dx_i - u| + |dx_j - u| <= h_i + h_j. Two u are tried:
+// u = 0 (each particle moved less than h_i: the classic rule) and u = the
+// centre of the box around the slow particles' dx_i (those at skin/2; all of
+// them with fixed skins). The second keeps the list while the bed moves as a
+// whole (with the vibrating floor, falling after a throw), where the classic
+// rule rebuilds every ~10 steps for motion that changes no distance
+// (measured on the reference bed: at the classic rule's rebuilds the dx_i
+// lay within 0.22 to 0.5 skin of the centre); the fast particles, whose
+// h_i is sized to their speed relative to the mean, do not pull the centre
+// off the bed. When neither holds, unlisted_contact checks the few
+// particles out of their skins around the slow particles' mean displacement.
+// Min, max and the maxima are exact in any order, and the mean is summed
+// in chunks of a fixed size, so the decision is the same at every thread
+// count.
+bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
+  const std::size_t n = p.size();
+  if (x_at_build_.size() != n || half_skin_.size() != n || builds_ == 0) return true;
+  if (n == 0) return false;
+  const Vec3* x = p.position();
+  const Vec3* x0 = x_at_build_.data();
+  const double* h = half_skin_.data();
+  const double h0 = 0.5 * skin_;
+  const int threads = blocks_wanted_;
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t nc = (n + kChunk - 1) / kChunk;
+  struct Part {
+    double excess = -INFINITY;  // the largest |dx_i|^2 - h_i^2: > 0 where a particle used up its skin
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};  // slow dx_i
+    double sum[3] = {0, 0, 0};                                                                 // of the slow dx_i
+    double slow = 0;
+  };
+  std::vector<Part> part(nc);
+  parallel_blocks(static_cast<int>(nc), nc > 1 ? threads : 1, [&](int b) {
+    const std::size_t lo = static_cast<std::size_t>(b) * kChunk, hi = std::min(n, lo + kChunk);
+    Part q;
+    double m = q.excess, l0 = q.lo[0], l1 = q.lo[1], l2 = q.lo[2], h0x = q.hi[0], h1 = q.hi[1], h2 = q.hi[2];
+    double s0 = 0, s1 = 0, s2 = 0, count = 0;
+    for (std::size_t i = lo; i < hi; ++i) {  // no branch: vectorises
+      const double d0 = x[i][0] - x0[i][0], d1 = x[i][1] - x0[i][1], d2 = x[i][2] - x0[i][2];
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+      const bool slow = h[i] <= h0;
+      l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
+      l2 = std::min(l2, slow ? d2 : INFINITY);
+      h0x = std::max(h0x, slow ? d0 : -INFINITY), h1 = std::max(h1, slow ? d1 : -INFINITY),
+      h2 = std::max(h2, slow ? d2 : -INFINITY);
+      s0 += slow ? d0 : 0, s1 += slow ? d1 : 0, s2 += slow ? d2 : 0, count += slow ? 1 : 0;
+    }
+    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0x, h1, h2}, {s0, s1, s2}, count};
+  });
+  Part all;
+  for (const Part& q : part) {
+    all.excess = std::max(all.excess, q.excess);
+    for (int d = 0; d < 3; ++d) {
+      all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
+      all.sum[d] += q.sum[d];
+    }
+    all.slow += q.slow;
+  }
+  if (!(all.excess > 0)) return false;  // every particle within its half-skin of where it was built
+  const double c0 = 0.5 * (all.lo[0] + all.hi[0]), c1 = 0.5 * (all.lo[1] + all.hi[1]),
+               c2 = 0.5 * (all.lo[2] + all.hi[2]);
+  // A slow particle flew off to infinity: rebuild. No slow particle at all
+  // (a granular gas): check those out of their skins around zero.
+  if (!std::isfinite(c0 + c1 + c2)) return all.slow > 0 || unlisted_contact(p, Vec3::Zero());
+  const int nb = n >= 4096 ? threads : 1;
+  std::vector<double> far(static_cast<std::size_t>(nb), 0);
+  parallel_blocks(nb, threads, [&](int b) {
+    const auto [lo, hi] = block_range(n, nb, b);
+    double m = -INFINITY;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double d0 = x[i][0] - x0[i][0] - c0, d1 = x[i][1] - x0[i][1] - c1, d2 = x[i][2] - x0[i][2] - c2;
+      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+    }
+    far[static_cast<std::size_t>(b)] = m;
+  });
+  if (!(*std::max_element(far.begin(), far.end()) > 0)) return false;
+  const Vec3 mean = Vec3(all.sum[0], all.sum[1], all.sum[2]) / all.slow;
+  return unlisted_contact(p, mean);
+}
+
+// The displacements fit no ball, but often only a few particles left theirs
+// (one the vibrating floor kicked, a rattler in the gap under the bed) while
+// the bed around them did not. With u the slow particles' mean displacement,
+// call a particle "out" when |dx_i - u| > h_i. A missing pair of two that
+// are not out cannot touch (the bound above), so the list is kept when each
+// particle that is out (at most max_out_of_skin of them) touches no particle
+// it is not listed with: the others near it are found among the build
+// positions (a particle j that is not out and touches i has
+// |x0_j - (x_i - u)| < r_i + r_j + h_j), those out among themselves. This is
+// checked at every step while any are out, so a new contact is listed before
+// its first force. Serial, and exhaustive: the same answer at every thread
+// count, and after a restore (which builds the cells again).
+bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) const {
+  const std::size_t n = p.size();
+  const Vec3* x = p.position();
+  const Vec3* x0 = x_at_build_.data();
+  const double* h = half_skin_.data();
+  const double* r = p.radius();
+  if (!u.allFinite() || max_out_ == 0) return true;
+  std::vector<std::uint32_t>& out = check_.out;
+  out.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
+    if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i])) {  // out (or not finite)
+      if (out.size() == max_out_) return true;
+      out.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  if (!check_.ready) {  // the build positions in cells, as the build had them
+    const Grid grid(x0, r, n, skin_);
+    check_.lo = grid.lo, check_.cell = grid.cell, check_.dims = grid.dims;
+    const std::vector<std::uint32_t> cell = grid.cells(x0, n, 1);
+    check_.start.assign(static_cast<std::size_t>(grid.count()) + 1, 0);
+    for (std::uint32_t c : cell) ++check_.start[c + 1];
+    for (std::size_t c = 1; c < check_.start.size(); ++c) check_.start[c] += check_.start[c - 1];
+    check_.items.resize(n);
+    std::vector<std::uint32_t> fill(check_.start.begin(), check_.start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) check_.items[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+    check_.reach = 0;
+    for (std::size_t j = 0; j < n; ++j) check_.reach = std::max(check_.reach, r[j] + h[j]);
+    check_.ready = true;
+  }
+  Grid grid;
+  grid.lo = check_.lo, grid.cell = check_.cell, grid.dims = check_.dims;
+  // Touching as the contact loop decides it (|x_ij|^2 < (r_i + r_j)^2), with
+  // a margin of a millionth for rounding.
+  auto touches_unlisted = [&](std::uint32_t i, std::uint32_t j) {
+    const double d0 = x[i][0] - x[j][0], d1 = x[i][1] - x[j][1], d2 = x[i][2] - x[j][2];
+    const double rs = (r[i] + r[j]) * (1 + 1e-6);
+    if (d0 * d0 + d1 * d1 + d2 * d2 >= rs * rs) return false;
+    return !listed(std::min(i, j), std::max(i, j));
+  };
+  for (std::size_t a = 0; a < out.size(); ++a) {
+    const std::uint32_t i = out[a];
+    for (std::size_t b = a + 1; b < out.size(); ++b)
+      if (touches_unlisted(i, out[b])) return true;
+    const Vec3 y = x[i] - u;  // near it, where the others were built
+    const double R = (r[i] + check_.reach) * (1 + 1e-6);
+    std::array<std::int64_t, 3> c0{}, c1{};
+    for (int d = 0; d < 3; ++d) {
+      Vec3 lo = y, hi = y;
+      lo[d] -= R, hi[d] += R;
+      c0[static_cast<std::size_t>(d)] = grid.coord(lo, d);
+      c1[static_cast<std::size_t>(d)] = grid.coord(hi, d);
+    }
+    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
+      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
+        for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) {
+          const auto q = static_cast<std::size_t>(grid.index(cx, cy, cz));
+          for (std::uint32_t e = check_.start[q]; e < check_.start[q + 1]; ++e) {
+            const std::uint32_t j = check_.items[e];
+            if (j != i && touches_unlisted(i, j)) return true;
+          }
+        }
+  }
+  ++kept_;
+  return false;
+}
+
+// Whether (i, j), i < j, is in the list: the pairs are grouped by i in
+// ascending order.
+bool NeighborList::listed(std::uint32_t i, std::uint32_t j) const {
+  auto k = std::lower_bound(first_.begin(), first_.end(), i);
+  for (; k != first_.end() && *k == i; ++k)
+    if (second_[static_cast<std::size_t>(k - first_.begin())] == j) return true;
+  return false;
+}
 
 namespace {
 // A stable counting sort of particles by cell: order[k] is the k-th particle.
@@ -178,6 +285,7 @@ bool NeighborList::prepare(const ParticleArrays& p) {
   }
   first_.clear();
   second_.clear();
+  check_.ready = false;
   if (!(skin_ > 0)) {  // relative skin and no particles yet: nothing to list, size it later
     cut_blocks(n);
     return false;
@@ -450,6 +558,7 @@ void NeighborList::restore(double skin, double fraction, std::int64_t builds, st
   first_ = std::move(first);
   second_ = std::move(second);
   x_at_build_ = std::move(positions_at_build);
+  check_.ready = false;
   if (half_skins.empty()) half_skins.assign(x_at_build_.size(), 0.5 * skin_);
   half_skin_ = std::move(half_skins);
   fast_.assign(half_skin_.size(), 0);

@@ -410,11 +410,12 @@ fs::path Simulation::run() {
   std::snprintf(
       perf, sizeof perf,
       "performance: %zu particles x %lld steps in %.3f s (step loop) = %.4g particle-steps/s on %d thread%s; "
-      "%lld neighbour-list builds\n",
+      "%lld neighbour-list builds (%lld steps kept the list with particles out of their skins)\n",
       state_.particles.size(), static_cast<long long>(settings_.steps - first_step), loop,
       loop > 0 ? static_cast<double>(state_.particles.size()) * static_cast<double>(settings_.steps - first_step) / loop
                : 0.0,
-      settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()));
+      settings_.threads, settings_.threads == 1 ? "" : "s", static_cast<long long>(state_.neighbors.builds()),
+      static_cast<long long>(state_.neighbors.kept_by_check()));
   std::ofstream f(settings_.output_file("timing.txt"));
   scheduler_.write_timing_table(f, wall);
   f << "\n" << settle_summary_ << perf;

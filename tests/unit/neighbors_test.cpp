@@ -71,16 +71,114 @@ TEST(Neighbors, RebuildWhenTwoParticlesCouldHaveClosedTheSkin) {
   // no pair's distance changed by more than the skin.
   p.position()[37].x() += 19.9e-6;
   EXPECT_FALSE(nl.needs_rebuild(p));
+  EXPECT_EQ(nl.kept_by_check(), 0);  // the displacements still fit one ball
   // Two moving apart along x by more than the skin between them: a missing
-  // pair of theirs could have closed its gap.
+  // pair of theirs could have closed its gap, so the two are checked (this
+  // sparse cloud has no contact to find).
   p.position()[37].x() -= 9.9e-6;  // +10.0 um
   p.position()[12].x() -= 9.9e-6;
   EXPECT_FALSE(nl.needs_rebuild(p));  // 19.9 um apart in displacement
+  EXPECT_EQ(nl.kept_by_check(), 0);
   p.position()[12].x() -= 0.2e-6;
-  EXPECT_TRUE(nl.needs_rebuild(p));  // 20.1 um
+  EXPECT_FALSE(nl.needs_rebuild(p));  // 20.1 um: out of the ball, but they touch nothing
+  EXPECT_EQ(nl.kept_by_check(), 1);
   nl.build(p);
   p.resize(101);
   EXPECT_TRUE(nl.needs_rebuild(p));  // a particle was added
+}
+
+TEST(Neighbors, AParticleOutOfItsSkinKeepsTheListUntilItTouchesOneItIsNotListedWith) {
+  // A row of particles 2R + 1.5 skins apart (no pair listed: the cut-off is
+  // 2R + skin), and the whole row carried 3 mm by the floor. Particle 2 is
+  // kicked towards particle 3 beyond its skin: the list holds while the gap
+  // is open and is due the step they touch.
+  const double skin = 20e-6, R = 50e-6, a = 2 * R + 1.5 * skin;
+  ParticleArrays p;
+  p.resize(6);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position()[i] = Vec3(a * double(i), 0, 0);
+    p.radius()[i] = R;
+  }
+  NeighborList nl;
+  nl.request(skin);
+  nl.build(p);
+  ASSERT_EQ(nl.size(), 0u);
+  const Vec3 carried(0, 0, 3e-3);
+  for (std::size_t i = 0; i < p.size(); ++i) p.position()[i] += carried;
+  const Vec3 x2 = p.position()[2];
+  p.position()[2] = x2 + Vec3(15e-6, 0, 0);  // still one ball: around 7.5 um
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  EXPECT_EQ(nl.kept_by_check(), 0);
+  p.position()[2] = x2 + Vec3(29.9e-6, 0, 0);  // a gap of 0.1 um to particle 3
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  EXPECT_EQ(nl.kept_by_check(), 1);
+  p.position()[2] = x2 + Vec3(30.1e-6, 0, 0);  // touching, not listed
+  EXPECT_TRUE(nl.needs_rebuild(p));
+  nl.build(p);
+  ASSERT_EQ(nl.size(), 1u);  // (2, 3)
+  // Pressed further into particle 3, which it is listed with: kept.
+  p.position()[2] += Vec3(15e-6, 0, 0);
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  // Particles 0 and 1, both out of their skins, closing the gap between
+  // them from both sides: due when they touch.
+  const Vec3 x0 = p.position()[0], x1 = p.position()[1];
+  p.position()[0] = x0 + Vec3(14.9e-6, 0, 0), p.position()[1] = x1 - Vec3(14.9e-6, 0, 0);
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  p.position()[0] = x0 + Vec3(15.1e-6, 0, 0), p.position()[1] = x1 - Vec3(15.1e-6, 0, 0);
+  EXPECT_TRUE(nl.needs_rebuild(p));
+}
+
+TEST(Neighbors, MoreThanAFewParticlesOutOfTheirSkinsRebuild) {
+  // A sparse lattice (no contact anywhere): max_out_of_skin particles out of
+  // their skins (up and down, so that no ball holds the displacements) are
+  // checked and the list kept; one more and it is rebuilt.
+  const double skin = 20e-6, R = 50e-6, a = 4 * R;
+  ParticleArrays p;
+  p.resize(1000);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    p.radius()[i] = R;
+  }
+  NeighborList nl;
+  nl.request(skin);
+  nl.build(p);
+  const std::size_t k = NeighborList::kDefaultMaxOutOfSkin;
+  for (std::size_t i = 0; i < k; ++i) p.position()[7 * i].z() += (i % 2 ? 0.8 : -0.8) * skin;
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  EXPECT_EQ(nl.kept_by_check(), 1);
+  p.position()[7 * k].z() += 0.8 * skin;
+  EXPECT_TRUE(nl.needs_rebuild(p));
+  // A limit of 0: the classic rule, due as soon as one is out.
+  NeighborList classic;
+  classic.request(skin);
+  classic.limit_out_of_skin(0);
+  p.position()[7 * k].z() -= 0.8 * skin;
+  for (std::size_t i = 0; i < k; ++i) p.position()[7 * i].z() -= (i % 2 ? 0.8 : -0.8) * skin;
+  classic.build(p);
+  p.position()[0].z() += 0.6 * skin, p.position()[7].z() -= 0.6 * skin;
+  EXPECT_TRUE(classic.needs_rebuild(p));
+}
+
+TEST(Neighbors, TwoParticlesFarFromWhereTheyWereBuiltAreCheckedAgainstEachOther) {
+  // Two particles from opposite corners of a sparse lattice fly to meet
+  // above it: neither is near the other's build position, so only the check
+  // of the particles out of their skins among themselves can see them touch.
+  const double skin = 20e-6, R = 50e-6, a = 4 * R;
+  ParticleArrays p;
+  p.resize(1000);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    p.radius()[i] = R;
+  }
+  NeighborList nl;
+  nl.request(skin);
+  nl.build(p);
+  const Vec3 meet = a * Vec3(4.5, 4.5, 11);
+  p.position()[0] = meet - Vec3(R + 0.1e-6, 0, 0);
+  p.position()[99] = meet + Vec3(R + 0.1e-6, 0, 0);  // a gap of 0.2 um
+  EXPECT_FALSE(nl.needs_rebuild(p));
+  p.position()[99] = meet + Vec3(R - 0.2e-6, 0, 0);  // touching
+  EXPECT_TRUE(nl.needs_rebuild(p));
 }
 
 TEST(Neighbors, AWholeBedMovingTogetherKeepsItsList) {
@@ -386,4 +484,37 @@ TEST(Neighbors, RestoreKeepsTheHalfSkinsOrGivesSkinHalfToAll) {
   old.restore(nl.skin(), 0, nl.builds(), first, second, nl.positions_at_build(), {}, p.size());
   EXPECT_EQ(old.half_skins(), std::vector<double>(p.size(), 10e-6));
   EXPECT_EQ(old.fast_particles(), 0u);
+}
+
+TEST(Neighbors, ARestoredListChecksTheParticlesOutOfTheirSkinsAsTheOriginal) {
+  // The build's cells are not in a checkpoint: a restored list makes them
+  // again from the positions at the build, and must decide as the list that
+  // was never saved, step by step, while particles leave their skins and
+  // meet particles they are not listed with (a restart bit for bit).
+  ParticleArrays p;
+  random_particles(p, 2000, 2e-3, 16);
+  NeighborList nl;
+  nl.request(20e-6);
+  nl.build(p);
+  std::vector<std::uint32_t> first(nl.first(), nl.first() + nl.size()), second(nl.second(), nl.second() + nl.size());
+  NeighborList back;
+  back.restore(nl.skin(), 0, nl.builds(), first, second, nl.positions_at_build(), nl.half_skins(), p.size());
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> kick(0, 3e-6);
+  int due = 0, kept = 0;
+  for (int step = 0; step < 200 && due < 5; ++step) {
+    for (std::size_t i = 0; i < 40; ++i) p.position()[i * 37] += Vec3(kick(rng), kick(rng), kick(rng));
+    const bool a = nl.needs_rebuild(p), b = back.needs_rebuild(p);
+    ASSERT_EQ(a, b) << "step " << step;
+    kept = static_cast<int>(nl.kept_by_check());
+    if (!a) continue;
+    ++due;
+    nl.build(p);
+    first.assign(nl.first(), nl.first() + nl.size()), second.assign(nl.second(), nl.second() + nl.size());
+    back = NeighborList();
+    back.request(20e-6);
+    back.restore(nl.skin(), 0, nl.builds(), first, second, nl.positions_at_build(), nl.half_skins(), p.size());
+  }
+  EXPECT_GT(kept, 10);  // the check did keep the list at many steps
+  EXPECT_GT(due, 0);    // and found contacts it lacked
 }

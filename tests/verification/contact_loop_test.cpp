@@ -21,7 +21,9 @@ TEST(ContactLoop, AWiderPairHistoryLeavesEveryForceAsItWas) {
                                         "plugins/contact/linear_spring_dashpot/golden/cluster.yaml");
   const std::string at = "    friction: 0.3\n";
   ASSERT_NE(scene.find(at), std::string::npos);
-  scene.replace(scene.find(at), at.size(), at + "    skin: 20 nm\n");
+  // A 20 nm skin, rebuilt as soon as a particle is out of it (max_out_of_skin
+  // 0): many rebuilds in mid-contact.
+  scene.replace(scene.find(at), at.size(), at + "    skin: 20 nm\n    max_out_of_skin: 0\n");
   const std::filesystem::path dir =
       std::filesystem::path(GRANFLOW_SOURCE_DIR) / "plugins/contact/linear_spring_dashpot/golden";
   auto plain = gftest::build(scene, dir);

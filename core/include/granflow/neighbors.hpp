@@ -5,7 +5,10 @@
 // particle's displacement since the build, measured from zero or from the
 // slow particles' common centre, exceeds its h_i (needs_rebuild): then
 // |x_ij| >= r_i + r_j + h_i + h_j - |dx_i - u| - |dx_j - u| > r_i + r_j, and
-// no missing pair can touch. Exact for polydisperse radii.
+// no missing pair can touch. Exact for polydisperse radii. When only a few
+// particles left their skins (one the floor kicked, a rattler under the
+// bed), the list is kept as long as none of them touches a particle it is
+// not listed with: checked at every step against the build's cells.
 //
 // Adaptive skins: with growth g > 1 and a lifetime T, a particle whose speed
 // relative to the mean velocity is w_i gets h_i = min(w_i T, g skin/2) when
@@ -26,6 +29,8 @@
 // cell). A contact loop adds forces to the particles its block owns and
 // defers the rest: no atomics, and a fixed order of summation.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -62,10 +67,21 @@ class NeighborList {
   void set_blocks(int blocks) { blocks_wanted_ = blocks < 1 ? 1 : blocks; }
   int blocks_wanted() const { return blocks_wanted_; }
 
-  // True when the displacements since the last build no longer fit in a
-  // ball of radius skin/2 around zero or around their common centre (or the
+  // True when a pair missing from the list may touch: the displacements
+  // since the last build no longer fit in each particle's half-skin around
+  // zero or around their common centre, and more than a few particles left
+  // theirs or one of those touches a particle it is not listed with (or the
   // particle count changed, or there has been no build).
   bool needs_rebuild(const ParticleArrays& p) const;
+  // How many particles may be out of their skins while the list is kept
+  // (each checked at every step); 0: rebuild as soon as one is out. The
+  // smallest request wins (several contact laws).
+  static constexpr std::size_t kDefaultMaxOutOfSkin = 64;
+  void limit_out_of_skin(std::size_t count) { max_out_ = std::min(max_out_, count); }
+  std::size_t max_out_of_skin() const { return max_out_; }
+  // Steps at which some particles were out of their skins and the list was
+  // kept because none of them touched an unlisted particle.
+  std::int64_t kept_by_check() const { return kept_; }
   // A stable order of the particles by cell (z, then y, then x), for
   // reordering them so that neighbours are close in memory.
   std::vector<std::uint32_t> spatial_order(const ParticleArrays& p) const;
@@ -101,6 +117,8 @@ class NeighborList {
   void assign_half_skins(const ParticleArrays& p);
   void add_fast_pairs(const ParticleArrays& p, const Grid& grid, bool sorted);
   void cut_blocks(std::size_t n);
+  bool unlisted_contact(const ParticleArrays& p, const Vec3& u) const;
+  bool listed(std::uint32_t i, std::uint32_t j) const;
 
   double skin_ = 0, fraction_ = 0, growth_ = 1, lifetime_ = 0;
   std::vector<double> half_skin_;
@@ -113,6 +131,19 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<std::vector<std::uint32_t>> local_first_, local_second_;  // per thread, reused
   std::int64_t builds_ = 0;
+  // The positions at the last build sorted into cells, made the first time a
+  // particle is out of its skin (after a build or a restore): where the
+  // check of those particles looks for the others near them.
+  struct BuildCells {
+    bool ready = false;
+    Vec3 lo = Vec3::Zero();
+    double cell = 1, reach = 0;  // reach: the largest r_j + h_j
+    std::array<std::int64_t, 3> dims{1, 1, 1};
+    std::vector<std::uint32_t> start, items, out;
+  };
+  std::size_t max_out_ = kDefaultMaxOutOfSkin;
+  mutable BuildCells check_;
+  mutable std::int64_t kept_ = 0;
 };
 
 }  // namespace granflow

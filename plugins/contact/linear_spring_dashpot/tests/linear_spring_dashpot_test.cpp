@@ -255,8 +255,9 @@ TEST(LinearSpringDashpot, MomentumConservedToRoundOff) {
 }
 
 // The tangential spring is history: a contact that lasts across neighbour-list
-// rebuilds must keep it. A tiny skin forces rebuilds during the contact; the
-// outcome must match a run whose list is never rebuilt during the contact.
+// rebuilds must keep it. A tiny skin forces rebuilds during the contact (with
+// max_out_of_skin 0: a pair touching only itself would otherwise keep its
+// list); the outcome must match a run whose list is never rebuilt during it.
 TEST(LinearSpringDashpot, HistorySurvivesNeighbourRebuilds) {
   auto run = [](double skin, std::int64_t* builds) {
     auto b = gftest::build(
@@ -264,7 +265,7 @@ TEST(LinearSpringDashpot, HistorySurvivesNeighbourRebuilds) {
             "species: {glass: {density: 2525}}\n"
             "components:\n"
             "  contact: {type: linear_spring_dashpot, stiffness: 20, restitution: 0.9, tangential_restitution: 0.4, "
-            "friction: 5, skin: %.17g}\n"
+            "friction: 5, skin: %.17g, max_out_of_skin: 0}\n"
             "  integrator: {type: velocity_verlet}\n"
             "  p:\n    type: particle_list\n    particles:\n"
             "      - {species: glass, radius: 55 um, position: [-56 um, -20 um, 0], velocity: [0.05, 0.05, 0]}\n"

@@ -83,11 +83,12 @@ TEST(WaltonBraun, RestitutionIsTheSquareRootOfTheStiffnessRatioAtAnySpeed) {
 }
 
 // The largest overlap is carried when the neighbour list is rebuilt in
-// mid-contact (a 20 nm skin: rebuilt every few steps of a 0.2 m/s impact),
-// so the impact ends as with a list that is never rebuilt.
+// mid-contact (a 20 nm skin: rebuilt every few steps of a 0.2 m/s impact;
+// max_out_of_skin 0, since a pair touching only itself would otherwise keep
+// its list), so the impact ends as with a list that is never rebuilt.
 TEST(WaltonBraun, TheLargestOverlapSurvivesNeighbourRebuilds) {
   auto thick = gftest::build(pair_scene(0.2, 0.6, 1e-8, ", skin: 20 um"));
-  auto thin = gftest::build(pair_scene(0.2, 0.6, 1e-8, ", skin: 20 nm"));
+  auto thin = gftest::build(pair_scene(0.2, 0.6, 1e-8, ", skin: 20 nm, max_out_of_skin: 0"));
   const Impact a = run_pair_impact(*thick, 0.2, 1e-8), b = run_pair_impact(*thin, 0.2, 1e-8);
   EXPECT_GT(thin->sim->state().neighbors.builds(), 50);
   EXPECT_LT(thick->sim->state().neighbors.builds(), 3);
