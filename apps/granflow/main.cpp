@@ -31,8 +31,8 @@ commands:
                      value of the scene (KEY dotted: components.box.frequency=75 Hz;
                      a list item by index: components.contact.walls.0.friction=0).
                      --restart continues the run that wrote CHECKPOINT (same scene and
-                     --set values, build and thread count) to end_time, in the
-                     checkpoint's folder unless --output is given
+                     --set values, build and thread count; end_time may be later) to
+                     end_time, in the checkpoint's folder unless --output is given
   validate FILE [--set KEY=VALUE ...] [--allow-scene-plugins]
                      check a scenario (files, plugins, every parameter, the memory and
                      disk it plans against this machine) without running it

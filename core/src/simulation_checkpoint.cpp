@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -39,6 +40,21 @@ std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// The resolved scene's lines without simulation.end_time, which a restart
+// may change: a stopped or finished run goes on to a later end. (The
+// resolved text is granflow's own block-style YAML: the key is the line
+// "  end_time: ..." inside the top-level block "simulation:".)
+std::vector<std::string> lines_but_end_time(const std::string& text) {
+  std::vector<std::string> out;
+  std::string block;
+  for (const std::string& l : lines(text)) {
+    if (!l.empty() && l[0] != ' ' && l[0] != '#') block = l;
+    if (block == "simulation:" && l.rfind("  end_time:", 0) == 0) continue;
+    out.push_back(l);
+  }
   return out;
 }
 
@@ -248,8 +264,8 @@ void Simulation::restore(const fs::path& file) {
                                 std::to_string(core.integer("provenance/threads")));
   {
     const std::string& saved = core.text("provenance/scenario");
-    if (saved != info.scenario_text) {
-      const auto a = lines(saved), b = lines(info.scenario_text);
+    const auto a = lines_but_end_time(saved), b = lines_but_end_time(info.scenario_text);
+    if (a != b) {
       std::size_t i = 0;
       while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
       const std::string was = i < a.size() ? "'" + a[i] + "'" : "nothing (its scene ends there)";
@@ -258,8 +274,10 @@ void Simulation::restore(const fs::path& file) {
                                   "): line " + std::to_string(i + 1) +
                                   " of the resolved scene (as in scenario.resolved.yaml) differs: the checkpoint has " +
                                   was + ", " + info.scenario_file + " has " + now +
-                                  "; restart with the scene that wrote it, unchanged (and the same --set values)");
+                                  "; restart with the scene that wrote it, unchanged (and the same --set values; "
+                                  "only simulation.end_time may differ)");
     }
+    extended_from_ = saved == info.scenario_text ? "" : saved;
   }
   if (core.text("provenance/plugins") != plugin_list(info))
     throw InputError(where, "the checkpoint was written with other plugins or plugin versions (" +
@@ -530,6 +548,15 @@ void Simulation::restore(const fs::path& file) {
   set_up_ = true;
   if (!options_.quiet)
     std::cout << "restarted from " << fname << " at step " << step_ << " (t = " << number_text(time_) << " s)\n";
+  // A new end_time: the run's folder records it where its scene is.
+  if (continuing_run_ && !extended_from_.empty()) {
+    const std::string now = "end_time: " + number_text(settings_.end_time) + " s";
+    std::ofstream f(settings_.output_file("scenario.resolved.yaml"), std::ios::app);
+    f << "# restarted from " << file.filename().string() << " at t = " << number_text(time_) << " s with simulation."
+      << now << " (the scene above has another)\n";
+    if (!f) throw RunError("cannot write " + (settings_.output_dir / "scenario.resolved.yaml").string());
+    if (!options_.quiet) std::cout << "the run goes on to " << now << "\n";
+  }
 }
 
 }  // namespace granflow

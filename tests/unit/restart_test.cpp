@@ -294,6 +294,46 @@ TEST(RestartRefuses, NothingIsLeftToRunFromTheLastCheckpoint) {
   for (const auto& [path, v] : h5) EXPECT_TRUE(again.count(path) && same_bits(v, again.at(path))) << path;
 }
 
+// A finished run goes on when restarted with a later end_time (the only
+// line of the scene that may change): it ends as a run straight to that
+// time, bit for bit, and its folder records the new end. A checkpoint
+// already past the new end_time is refused, and nothing is written.
+TEST(Restart, AFinishedRunGoesOnToALaterEndTimeAsARunStraightToIt) {
+  TempDir d;
+  const fs::path file = d.write("scene.yaml", scene(1));
+  const fs::path a = d.path() / "a", b = d.path() / "b";
+  const std::string later = " --set simulation.end_time=3.744e-3";  // 1800 steps
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + later + " --output " + q(a)).status, 0);
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + " --output " + q(b)).status, 0);
+  const std::string csv_before = gftest::read_file(b / "series.csv");
+  CliResult sooner =
+      run_cli("run --quiet " + q(file) + " --set simulation.end_time=1e-3 --restart " + q(b / ckpt(1200)));
+  expect_refused(sooner, "a checkpoint past the new end", "does not fit this scene's");
+  EXPECT_EQ(csv_before, gftest::read_file(b / "series.csv"));
+  CliResult other =
+      run_cli("run --quiet " + q(file) + later + " --set simulation.seed=6 --restart " + q(b / ckpt(1200)));
+  expect_refused(other, "another seed as well", "only simulation.end_time may differ");
+  CliResult on = run_cli("run " + q(file) + later + " --restart " + q(b / ckpt(1200)));
+  ASSERT_EQ(on.status, 0) << on.err;
+  EXPECT_NE(on.out.find("the run goes on to end_time: 0.003744 s"), std::string::npos) << on.out;
+  ASSERT_TRUE(fs::exists(b / ckpt(1800)));
+  const auto end_a = granflow::read_checkpoint_file((a / ckpt(1800)).string());
+  const auto end_b = granflow::read_checkpoint_file((b / ckpt(1800)).string());
+  expect_same_particles(end_a, end_b);
+  for (const char* key : {"clock/step", "clock/time", "clock/rng", "contact_history/in_contact", "neighbors/first"}) {
+    const auto &v = end_a.at(key), &w = end_b.at(key);
+    EXPECT_TRUE(v.f64 == w.f64 && v.i64 == w.i64 && v.u32 == w.u32 && v.u8 == w.u8 && v.text == w.text) << key;
+  }
+  // The series: every row of the straight run, none twice.
+  EXPECT_EQ(gftest::read_file(a / "series.csv"), gftest::read_file(b / "series.csv"));
+  const std::string resolved = gftest::read_file(b / "scenario.resolved.yaml");
+  EXPECT_NE(resolved.find("# restarted from " + ckpt(1200) + " at t = 0.002496 s with simulation.end_time: 0.003744 s"),
+            std::string::npos)
+      << resolved;
+  // And once more from the extended run's own checkpoint, with its end_time: nothing left to run.
+  EXPECT_EQ(run_cli("run --quiet " + q(file) + later + " --restart " + q(b / ckpt(1800))).status, 0);
+}
+
 // A restart of a restarted run, from a checkpoint the second run wrote before
 // its HDF5 writer's first call (the writer reopens its file lazily): the
 // file is still the run's and must be continued, not started anew (it was,

@@ -91,6 +91,7 @@ class Simulation {
   std::int64_t step_ = 0;
   bool set_up_ = false;
   bool continuing_run_ = false;  // restore() for run(): the folder must be a run's
+  std::string extended_from_;    // restore(): the checkpoint's scene when only its end_time differs
   std::string settle_summary_;
   bool positions_lead_ = false;  // a split integrator drifts before the forces
   // Checkpoints written by this run (oldest first) and when the last was.
