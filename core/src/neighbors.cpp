@@ -73,6 +73,21 @@ struct NeighborList::Grid {
   std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
     return (cz * dims[1] + cy) * dims[0] + cx;
   }
+  // Calls f(cell) for every cell that holds points within R of y along each
+  // axis (the box around the ball; clamped to the grid, like coord).
+  template <class F>
+  void for_cells_near(const Vec3& y, double R, F&& f) const {
+    std::array<std::int64_t, 3> c0{}, c1{};
+    for (int d = 0; d < 3; ++d) {
+      Vec3 below = y, above = y;
+      below[d] -= R, above[d] += R;
+      c0[static_cast<std::size_t>(d)] = coord(below, d);
+      c1[static_cast<std::size_t>(d)] = coord(above, d);
+    }
+    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
+      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
+        for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) f(static_cast<std::size_t>(index(cx, cy, cz)));
+  }
   std::uint32_t cell_of(const Vec3& x) const {
     return static_cast<std::uint32_t>(index(coord(x, 0), coord(x, 1), coord(x, 2)));
   }
@@ -227,24 +242,15 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
     const std::uint32_t i = out[a];
     for (std::size_t b = a + 1; b < out.size(); ++b)
       if (touches_unlisted(i, out[b])) return true;
-    const Vec3 y = x[i] - u;  // near it, where the others were built
-    const double R = (r[i] + check_.reach) * (1 + 1e-6);
-    std::array<std::int64_t, 3> c0{}, c1{};
-    for (int d = 0; d < 3; ++d) {
-      Vec3 lo = y, hi = y;
-      lo[d] -= R, hi[d] += R;
-      c0[static_cast<std::size_t>(d)] = grid.coord(lo, d);
-      c1[static_cast<std::size_t>(d)] = grid.coord(hi, d);
-    }
-    for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
-      for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
-        for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) {
-          const auto q = static_cast<std::size_t>(grid.index(cx, cy, cz));
-          for (std::uint32_t e = check_.start[q]; e < check_.start[q + 1]; ++e) {
-            const std::uint32_t j = check_.items[e];
-            if (j != i && touches_unlisted(i, j)) return true;
-          }
-        }
+    // Near it, where the others were built.
+    bool found = false;
+    grid.for_cells_near(x[i] - u, (r[i] + check_.reach) * (1 + 1e-6), [&](std::size_t q) {
+      for (std::uint32_t e = check_.start[q]; e < check_.start[q + 1] && !found; ++e) {
+        const std::uint32_t j = check_.items[e];
+        found = j != i && touches_unlisted(i, j);
+      }
+    });
+    if (found) return true;
   }
   ++kept_;
   return false;
@@ -471,26 +477,16 @@ void NeighborList::add_fast_pairs(const ParticleArrays& p, const Grid& grid, boo
     const auto [lo, hi] = block_range(nf, nb, b);
     for (std::size_t f = lo; f < hi; ++f) {
       const std::uint32_t i = fast_list_[f];
-      const double ri = r[i] + h[i], R = ri + reach;
-      std::array<std::int64_t, 3> c0{}, c1{};
-      for (int d = 0; d < 3; ++d) {
-        Vec3 a = x[i], z = x[i];
-        a[d] -= R, z[d] += R;
-        c0[static_cast<std::size_t>(d)] = grid.coord(a, d);
-        c1[static_cast<std::size_t>(d)] = grid.coord(z, d);
-      }
-      for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
-        for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy)
-          for (std::int64_t cx = c0[0]; cx <= c1[0]; ++cx) {
-            const auto q = static_cast<std::size_t>(grid.index(cx, cy, cz));
-            for (std::uint32_t e = cell_start_[q]; e < cell_start_[q + 1]; ++e) {
-              const std::uint32_t j = sorted ? e : cell_items_[e];
-              if (j == i || (fast[j] && j < i)) continue;
-              const double cut = ri + r[j] + h[j];
-              if ((x[i] - x[j]).squaredNorm() < cut * cut)
-                out.push_back((std::uint64_t{std::min(i, j)} << 32) | std::max(i, j));
-            }
-          }
+      const double ri = r[i] + h[i];
+      grid.for_cells_near(x[i], ri + reach, [&](std::size_t q) {
+        for (std::uint32_t e = cell_start_[q]; e < cell_start_[q + 1]; ++e) {
+          const std::uint32_t j = sorted ? e : cell_items_[e];
+          if (j == i || (fast[j] && j < i)) continue;
+          const double cut = ri + r[j] + h[j];
+          if ((x[i] - x[j]).squaredNorm() < cut * cut)
+            out.push_back((std::uint64_t{std::min(i, j)} << 32) | std::max(i, j));
+        }
+      });
     }
   });
   std::vector<std::uint64_t> extra;

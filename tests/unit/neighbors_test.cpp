@@ -30,6 +30,14 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const ParticleArrays& p,
     }
   return s;
 }
+// 10 x 10 x 10 particles of radius R, a apart.
+void lattice(ParticleArrays& p, double a, double R) {
+  p.resize(1000);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    p.radius()[i] = R;
+  }
+}
 // The touching pairs (closer than r_i + r_j) the list lacks, and how many touch.
 std::pair<std::size_t, std::size_t> missing_touching_pairs(const NeighborList& nl, const ParticleArrays& p) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
@@ -134,11 +142,7 @@ TEST(Neighbors, MoreThanAFewParticlesOutOfTheirSkinsRebuild) {
   // checked and the list kept; one more and it is rebuilt.
   const double skin = 20e-6, R = 50e-6, a = 4 * R;
   ParticleArrays p;
-  p.resize(1000);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
-    p.radius()[i] = R;
-  }
+  lattice(p, a, R);
   NeighborList nl;
   nl.request(skin);
   nl.build(p);
@@ -165,11 +169,7 @@ TEST(Neighbors, TwoParticlesFarFromWhereTheyWereBuiltAreCheckedAgainstEachOther)
   // of the particles out of their skins among themselves can see them touch.
   const double skin = 20e-6, R = 50e-6, a = 4 * R;
   ParticleArrays p;
-  p.resize(1000);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
-    p.radius()[i] = R;
-  }
+  lattice(p, a, R);
   NeighborList nl;
   nl.request(skin);
   nl.build(p);
@@ -244,11 +244,7 @@ TEST(Neighbors, ALatticeJustOutsideTheCutOffNeverMissesAContact) {
   // allowed twice the displacement misses some within a few steps).
   const double skin = 20e-6, R = 50e-6, a = 2 * R + 1.02 * skin;
   ParticleArrays p;
-  p.resize(1000);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
-    p.radius()[i] = R;
-  }
+  lattice(p, a, R);
   NeighborList nl;
   nl.request(skin);
   nl.build(p);
