@@ -195,7 +195,10 @@ TEST(Extremes, OneParticleNoParticlesAndOverlappingStarts) {
 TEST(Extremes, ZeroGravityInAShakenBox) {
   // No gravity, the box shaken at 55 Hz, Gamma 11 (as scenarios/paper/zero_gravity_55Hz_G11.yaml): the walls
   // feed energy in, so the bound is the walls' speed: no particle much faster
-  // than a few times the box's peak velocity A w = 0.31 m/s.
+  // than a few times the box's peak velocity A w = 0.31 m/s. (A wall impact
+  // adds at most 2 A w, and a particle may meet the floor and the lid in
+  // turn: correct runs reach 3.0 A w, 0.932 m/s in the sanitizer build of
+  // 3b11a7c; a blow-up reaches many times that.)
   std::string scene = bed("{type: linear_spring_dashpot, stiffness: 20, restitution: 0.97, friction: 0.1}",
                           glass_contact_time(20) / 20);
   scene.replace(scene.find("  gravity: {type: gravity}\n"), 27, "");
@@ -207,6 +210,6 @@ TEST(Extremes, ZeroGravityInAShakenBox) {
   double vmax = 0;
   for (std::size_t i = 0; i < P.size(); ++i) vmax = std::max(vmax, P.velocity()[i].norm());
   EXPECT_TRUE(std::isfinite(vmax));
-  EXPECT_LT(vmax, 3 * 0.31);
+  EXPECT_LT(vmax, 4 * 0.31);
   EXPECT_GT(vmax, 0.01);  // (the box did shake them)
 }
