@@ -103,6 +103,20 @@ struct NeighborList::Grid {
   }
 };
 
+namespace {
+// Particles grouped by cell, a stable counting sort: the particles of cell c
+// are items[start[c]] .. items[start[c + 1] - 1], in ascending order.
+void group_by_cell(const std::vector<std::uint32_t>& cell, std::int64_t ncell, std::vector<std::uint32_t>& start,
+                   std::vector<std::uint32_t>& items) {
+  start.assign(static_cast<std::size_t>(ncell) + 1, 0);
+  for (std::uint32_t c : cell) ++start[c + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  items.resize(cell.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < cell.size(); ++i) items[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+}
+}  // namespace
+
 // The list stays complete while, for one vector u, every particle's
 // displacement since the build lies within its half-skin h_i of u: a pair
 // missing from it was r_i + r_j + h_i + h_j apart, and
@@ -217,13 +231,7 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   if (!check_.ready) {  // the build positions in cells, as the build had them
     const Grid grid(x0, r, n, skin_);
     check_.lo = grid.lo, check_.cell = grid.cell, check_.dims = grid.dims;
-    const std::vector<std::uint32_t> cell = grid.cells(x0, n, 1);
-    check_.start.assign(static_cast<std::size_t>(grid.count()) + 1, 0);
-    for (std::uint32_t c : cell) ++check_.start[c + 1];
-    for (std::size_t c = 1; c < check_.start.size(); ++c) check_.start[c] += check_.start[c - 1];
-    check_.items.resize(n);
-    std::vector<std::uint32_t> fill(check_.start.begin(), check_.start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) check_.items[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+    group_by_cell(grid.cells(x0, n, 1), grid.count(), check_.start, check_.items);
     check_.reach = 0;
     for (std::size_t j = 0; j < n; ++j) check_.reach = std::max(check_.reach, r[j] + h[j]);
     check_.ready = true;
@@ -268,10 +276,8 @@ bool NeighborList::listed(std::uint32_t i, std::uint32_t j) const {
 namespace {
 // A stable counting sort of particles by cell: order[k] is the k-th particle.
 std::vector<std::uint32_t> order_by_cell(const std::vector<std::uint32_t>& cell, std::int64_t ncell) {
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(ncell) + 1, 0), order(cell.size());
-  for (std::uint32_t c : cell) ++start[c + 1];
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  for (std::size_t i = 0; i < cell.size(); ++i) order[start[cell[i]]++] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> start, order;
+  group_by_cell(cell, ncell, start, order);
   return order;
 }
 }  // namespace
@@ -342,14 +348,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
   const bool sorted = std::is_sorted(cell_of.begin(), cell_of.end());
 
   const std::int64_t ncell = grid.count();
-  cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
-  for (std::uint32_t c : cell_of) ++cell_start_[c + 1];
-  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-  cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  group_by_cell(cell_of, ncell, cell_start_, cell_items_);
 
   // Forward neighbour cells in ascending index order.
   std::vector<std::array<std::int64_t, 3>> forward;
