@@ -218,13 +218,14 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   const Vec3* x0 = x_at_build_.data();
   const double* h = half_skin_.data();
   const double* r = p.radius();
-  if (!u.allFinite() || max_out_ == 0) return true;
+  const std::size_t max_out = max_out_of_skin();
+  if (!u.allFinite() || max_out == 0) return true;
   std::vector<std::uint32_t>& out = check_.out;
   out.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
     if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i])) {  // out (or not finite)
-      if (out.size() == max_out_) return true;
+      if (out.size() == max_out) return true;
       out.push_back(static_cast<std::uint32_t>(i));
     }
   }

@@ -152,6 +152,20 @@ TEST(Neighbors, MoreThanAFewParticlesOutOfTheirSkinsRebuild) {
   EXPECT_EQ(nl.kept_by_check(), 1);
   p.position()[7 * k].z() += 0.8 * skin;
   EXPECT_TRUE(nl.needs_rebuild(p));
+  // A contact law may ask for more than the default: those k + 1 are kept.
+  // (A limit above the default used to be ignored: the smallest request won
+  // against the default itself.)
+  NeighborList wide;
+  wide.request(skin);
+  wide.limit_out_of_skin(k + 1);
+  EXPECT_EQ(wide.max_out_of_skin(), k + 1);
+  for (std::size_t i = 0; i <= k; ++i) p.position()[7 * i].z() -= (i % 2 || i == k ? 0.8 : -0.8) * skin;
+  wide.build(p);
+  for (std::size_t i = 0; i <= k; ++i) p.position()[7 * i].z() += (i % 2 || i == k ? 0.8 : -0.8) * skin;
+  EXPECT_FALSE(wide.needs_rebuild(p));
+  p.position()[7 * (k + 1)].z() += 0.8 * skin;
+  EXPECT_TRUE(wide.needs_rebuild(p));
+  p.position()[7 * (k + 1)].z() -= 0.8 * skin;
   // A limit of 0: the classic rule, due as soon as one is out.
   NeighborList classic;
   classic.request(skin);

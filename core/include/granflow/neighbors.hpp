@@ -76,9 +76,10 @@ class NeighborList {
   // How many particles may be out of their skins while the list is kept
   // (each checked at every step); 0: rebuild as soon as one is out. The
   // smallest request wins (several contact laws).
+  // With no request, kDefaultMaxOutOfSkin.
   static constexpr std::size_t kDefaultMaxOutOfSkin = 64;
   void limit_out_of_skin(std::size_t count) { max_out_ = std::min(max_out_, count); }
-  std::size_t max_out_of_skin() const { return max_out_; }
+  std::size_t max_out_of_skin() const { return max_out_ == kNoRequest ? kDefaultMaxOutOfSkin : max_out_; }
   // Steps at which some particles were out of their skins and the list was
   // kept because none of them touched an unlisted particle.
   std::int64_t kept_by_check() const { return kept_; }
@@ -141,7 +142,9 @@ class NeighborList {
     std::array<std::int64_t, 3> dims{1, 1, 1};
     std::vector<std::uint32_t> start, items, out;
   };
-  std::size_t max_out_ = kDefaultMaxOutOfSkin;
+  // (not the default itself: a request above it must count)
+  static constexpr std::size_t kNoRequest = SIZE_MAX;
+  std::size_t max_out_ = kNoRequest;
   mutable BuildCells check_;
   mutable std::int64_t kept_ = 0;
 };
