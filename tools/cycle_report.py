@@ -30,29 +30,23 @@ import sys
 
 import yaml
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render import Failure, si  # noqa: E402  (a scene value with its unit, in SI)
+
 
 def resolved_scene(run):
     text = open(os.path.join(run, "scenario.resolved.yaml")).read()
     return yaml.safe_load("\n".join(l for l in text.splitlines() if not l.startswith("#")))
 
 
-def length(value):
-    """A length of the resolved scene in metres ("8.25 mm", "55 um", 0.1)."""
-    if isinstance(value, (int, float)):
-        return float(value)
-    number, unit = str(value).split()
-    return float(number) * {"m": 1.0, "mm": 1e-3, "um": 1e-6, "cm": 1e-2}[unit]
-
-
-def box_section_and_floor(run):
+def box_section_and_floor(scene):
     """The box's cross-section (x times y) [m^2], and whether its floor is closed
     (no component prescribes the gas pressure at z_lo)."""
-    scene = resolved_scene(run)
     section, closed = None, True
     for c in scene["components"].values():
         if c.get("type") == "vibrating_box":
-            lo = [length(v) for v in c.get("lo", [0, 0, 0])]
-            hi = [length(v) for v in c["hi"]]
+            lo = [si(v, "box.lo") for v in c.get("lo", [0, 0, 0])]
+            hi = [si(v, "box.hi") for v in c["hi"]]
             section = (hi[0] - lo[0]) * (hi[1] - lo[1])
         if c.get("type") == "prescribed_pressure" and c.get("wall") == "z_lo":
             closed = False
@@ -68,28 +62,27 @@ def particle_volume(run):
     return float(sum(4.0 / 3.0 * math.pi * x**3 for x in r))
 
 
-def box_motion(run):
+def box_motion(scene, run):
     """(A, w, phase) of the vibrating box from the run's resolved scene."""
-    scene = resolved_scene(run)
     for c in scene["components"].values():
         if c.get("type") == "vibrating_box":
-            f = float(str(c["frequency"]).split()[0])
-            w = 2 * math.pi * f
-            g = float(str(c.get("g", 9.81)).split()[0])
-            A = length(c["amplitude"]) if "amplitude" in c else float(c["gamma"]) * g / w**2
-            return A, w, float(str(c.get("phase", 0)).split()[0])
+            w = 2 * math.pi * si(c["frequency"], "box.frequency")
+            g = si(c.get("g", 9.81), "box.g")
+            A = si(c["amplitude"], "box.amplitude") if "amplitude" in c else si(c["gamma"], "box.gamma") * g / w**2
+            return A, w, si(c.get("phase", 0), "box.phase")
     raise SystemExit(f"{run}: no vibrating_box in the scene")
 
 
 def report(run, start, bins):
-    A, w, phase = box_motion(run)
+    scene = resolved_scene(run)
+    A, w, phase = box_motion(scene, run)
     rows = list(csv.DictReader(open(os.path.join(run, "cycle.csv"))))
     key = lambda name: next((k for k in rows[0] if k == "cycle." + name), None)
     kb, kt = key("bed_bottom"), key("bed_top")
     if not kb:
         raise SystemExit(f"{run}: cycle.csv has no cycle.bed_bottom (a `segregation` instance named `cycle`)")
     gas = "gas.floor_pressure" in rows[0]
-    section, closed_floor = box_section_and_floor(run)
+    section, closed_floor = box_section_and_floor(scene)
     volume = particle_volume(run)
     acc = [[0.0] * 6 for _ in range(bins)]
     gaps, tops, mixing = [], [], []
@@ -154,7 +147,10 @@ def main():
     ap.add_argument("--bins", type=int, default=12)
     ap.add_argument("--png", help="draw the gap, the top and the floor pressure against the phase")
     a = ap.parse_args()
-    tables = [(run, *report(run, a.start, a.bins)) for run in a.runs]
+    try:
+        tables = [(run, *report(run, a.start, a.bins)) for run in a.runs]
+    except Failure as e:  # a scene value without a unit render.si knows
+        raise SystemExit(f"cycle_report: {e}")
     if a.png:
         import matplotlib
         matplotlib.use("Agg")
