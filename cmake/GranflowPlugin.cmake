@@ -29,6 +29,12 @@ function(granflow_add_plugin name)
   # granflow's flags (cmake/GranflowFlags.cmake: the SIMD flags the core's
   # contact loop header needs, the warning set), out of tree too.
   target_compile_options(${target} PRIVATE ${GRANFLOW_SIMD_FLAGS} ${GRANFLOW_WARNING_FLAGS})
+  # Out of tree, the core's -march=native too (in the tree, CMakeLists.txt
+  # adds it to every target): a contact law compiled without it would run its
+  # batches 2 doubles wide instead of the core's width.
+  if(NOT TARGET granflow_core AND granflow_BUILT_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME granflow_${name}
                         CXX_VISIBILITY_PRESET hidden)
   if(GFP_OUTPUT_DIRECTORY)

@@ -11,6 +11,9 @@ endforeach()
 granflow_add_plugin(api_mismatch plugins/api_mismatch/api_mismatch.cpp
                     OUTPUT_DIRECTORY ${GRANFLOW_TEST_PLUGIN_OUTPUT_DIR} NO_INSTALL)
 target_compile_definitions(granflow_plugin_api_mismatch PRIVATE GRANFLOW_PLUGIN_API_VERSION_OVERRIDE=999)
+# The right API version but another layout of State, to prove the loader refuses that too.
+granflow_add_plugin(layout_mismatch plugins/layout_mismatch/layout_mismatch.cpp
+                    OUTPUT_DIRECTORY ${GRANFLOW_TEST_PLUGIN_OUTPUT_DIR} NO_INSTALL)
 # A valid shared library that is not a granflow plugin (no entry function).
 add_library(granflow_not_a_plugin MODULE plugins/not_a_plugin/not_a_plugin.cpp)
 set_target_properties(granflow_not_a_plugin PROPERTIES PREFIX "" OUTPUT_NAME granflow_not_a_plugin
@@ -22,7 +25,7 @@ set(test_defs
   GRANFLOW_EXE="$<TARGET_FILE:granflow>"
   GRANFLOW_TEST_PLUGIN_DIR="${GRANFLOW_TEST_PLUGIN_OUTPUT_DIR}")
 set(test_plugins granflow_plugin_harmonic_spring granflow_plugin_duplicate_gravity
-    granflow_plugin_api_mismatch granflow_not_a_plugin)
+    granflow_plugin_api_mismatch granflow_plugin_layout_mismatch granflow_not_a_plugin)
 
 file(GLOB unit_sources CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(granflow_unit_tests ${unit_sources})

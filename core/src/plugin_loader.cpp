@@ -57,6 +57,24 @@ std::string how_to_allow(const std::string& what) {
          user_config_file().string();
 }
 
+// Empty when the plugin's layout table (as it was compiled) is this core's;
+// otherwise what differs first, in words.
+std::string layout_mismatch(const plugin_layout::Entry* theirs, unsigned count) {
+  const auto& ours = plugin_layout::kTable;
+  if (theirs == nullptr || count != ours.size())
+    return "its table lists " + std::to_string(theirs ? count : 0) + " types, this granflow's " +
+           std::to_string(ours.size());
+  auto bytes = [](const plugin_layout::Entry& e) {
+    return std::to_string(e.size) + " bytes (alignment " + std::to_string(e.align) + ")";
+  };
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    if (theirs[i].size == ours[i].size && theirs[i].align == ours[i].align) continue;
+    return std::string(ours[i].type) + ": " + bytes(theirs[i]) + " in the plugin, " + bytes(ours[i]) +
+           " in this granflow, build " + build_id();
+  }
+  return {};
+}
+
 }  // namespace
 
 std::vector<fs::path> PluginLoader::trusted_dirs() const {
@@ -172,6 +190,12 @@ const PluginRecord& PluginLoader::load_file(const fs::path& file) {
                       std::to_string(d->api_version) + ", but this granflow (" + version_string() +
                       ") provides API version " + std::to_string(kPluginApiVersion) +
                       "; rebuild the plugin against this granflow");
+  }
+  if (std::string why = layout_mismatch(d->layout, d->layout_count); !why.empty()) {
+    throw PluginError("plugin '" + file.string() +
+                      "' was compiled against another layout of granflow's shared types (" + why +
+                      "); rebuild the plugin against this granflow's headers with the same build options " +
+                      "(GRANFLOW_NATIVE, compiler flags)");
   }
   PluginRecord rec;
   rec.name = d->name ? d->name : "";

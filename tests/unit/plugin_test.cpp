@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "granflow/plugin_layout.hpp"
 #include "granflow/version.hpp"
 #include "test_support.hpp"
 
@@ -79,6 +80,34 @@ TEST(Plugins, ApiVersionMismatchIsRefusedBeforeRegistration) {
             std::string::npos)
       << e;
   EXPECT_TRUE(l.loaded().empty());
+}
+
+TEST(Plugins, LayoutMismatchIsRefusedBeforeRegistrationNamingTheType) {
+  Registry reg;
+  PluginLoader l(reg);
+  l.add_search_dir(gftest::test_plugin_dir());
+  std::string e = load_error(l, "layout_mismatch");  // its register function would abort()
+  const auto& state = plugin_layout::kTable[0];
+  const std::string ours = std::to_string(state.size) + " bytes (alignment " + std::to_string(state.align) + ")";
+  const std::string theirs = std::to_string(state.size + 8) + " bytes (alignment " + std::to_string(state.align) + ")";
+  EXPECT_NE(e.find("was compiled against another layout of granflow's shared types (State: " + theirs +
+                   " in the plugin, " + ours + " in this granflow"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("rebuild the plugin against this granflow's headers"), std::string::npos) << e;
+  EXPECT_TRUE(l.loaded().empty());
+  EXPECT_TRUE(reg.names().empty());
+}
+
+TEST(Plugins, EveryBuiltPluginCarriesThisCoresLayout) {
+  // The table's first entry must be State (the mismatch plugin relies on it),
+  // and every shipped plugin, compiled with the project's flags, must load.
+  EXPECT_STREQ(plugin_layout::kTable[0].type, "State");
+  EXPECT_EQ(plugin_layout::kTable[0].size, sizeof(State));
+  Registry reg;
+  PluginLoader l(reg);
+  for (const auto& name : l.available()) EXPECT_NO_THROW(l.load(name)) << name;
+  EXPECT_FALSE(l.loaded().empty());
 }
 
 TEST(Plugins, DuplicateComponentNameNamesBothPluginsAndRollsBack) {

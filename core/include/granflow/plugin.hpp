@@ -10,10 +10,13 @@
 //
 // The macro exports one entry function (via BOOST_DLL_ALIAS) that returns a
 // plain descriptor: the plugin API version it was built against comes first,
-// so the loader can refuse a mismatched plugin before calling any of its C++.
+// so the loader can refuse a mismatched plugin before calling any of its C++;
+// then the layout table of the shared types as this plugin was compiled
+// (plugin_layout.hpp), which the loader compares with the core's.
 #pragma once
 #include <boost/dll/alias.hpp>
 
+#include "granflow/plugin_layout.hpp"
 #include "granflow/registry.hpp"
 #include "granflow/version.hpp"
 
@@ -21,6 +24,8 @@ extern "C" {
 // (a C struct across the library boundary: named like the C symbol, not a C++ type)
 struct granflow_plugin_descriptor {  // NOLINT(readability-identifier-naming)
   int api_version;
+  const granflow::plugin_layout::Entry* layout;
+  unsigned layout_count;
   const char* name;
   const char* version;
   void (*register_components)(granflow::Registrar&);
@@ -35,16 +40,22 @@ struct granflow_plugin_descriptor {  // NOLINT(readability-identifier-naming)
 #define GRANFLOW_PLUGIN_NAME granflow_plugin_name_is_set_by_granflow_add_plugin_in_cmake
 #endif
 
-#define GRANFLOW_PLUGIN(VERSION, ...)                                                                       \
-  namespace {                                                                                               \
-  void granflow_register_components(granflow::Registrar& r) {                                               \
-    using granflow::Family;                                                                                 \
-    __VA_ARGS__;                                                                                            \
-  }                                                                                                         \
-  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                                          \
-    static const granflow_plugin_descriptor d{GRANFLOW_PLUGIN_API_VERSION, GRANFLOW_PLUGIN_NAME, (VERSION), \
-                                              &granflow_register_components};                               \
-    return &d;                                                                                              \
-  }                                                                                                         \
-  }                                                                                                         \
+#ifndef GRANFLOW_PLUGIN_LAYOUT_TABLE  // overridden only by the layout mismatch test plugin
+#define GRANFLOW_PLUGIN_LAYOUT_TABLE granflow::plugin_layout::kTable
+#endif
+
+#define GRANFLOW_PLUGIN(VERSION, ...)                                                         \
+  namespace {                                                                                 \
+  void granflow_register_components(granflow::Registrar& r) {                                 \
+    using granflow::Family;                                                                   \
+    __VA_ARGS__;                                                                              \
+  }                                                                                           \
+  const granflow_plugin_descriptor* granflow_plugin_entry_impl() {                            \
+    static constexpr auto layout = GRANFLOW_PLUGIN_LAYOUT_TABLE; /* this module's own copy */ \
+    static const granflow_plugin_descriptor d{                                                \
+        GRANFLOW_PLUGIN_API_VERSION, layout.data(), static_cast<unsigned>(layout.size()),     \
+        GRANFLOW_PLUGIN_NAME,        (VERSION),     &granflow_register_components};           \
+    return &d;                                                                                \
+  }                                                                                           \
+  }                                                                                           \
   BOOST_DLL_ALIAS(granflow_plugin_entry_impl, granflow_plugin_entry)

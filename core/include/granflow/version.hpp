@@ -4,8 +4,9 @@
 // plugin built against another value.
 // 2: Component::save/load (checkpoints); 3: the gas contract (State::gas,
 // BuildContext::every); 4: RunSettings::output_file, Component::plan; 5: the
-// plugin descriptor without a description, Family an enum.
-#define GRANFLOW_CORE_PLUGIN_API_VERSION 5
+// plugin descriptor without a description, Family an enum; 6: the descriptor
+// carries the layout table (plugin_layout.hpp).
+#define GRANFLOW_CORE_PLUGIN_API_VERSION 6
 #ifdef GRANFLOW_PLUGIN_API_VERSION_OVERRIDE  // only for the mismatch test plugin
 #define GRANFLOW_PLUGIN_API_VERSION GRANFLOW_PLUGIN_API_VERSION_OVERRIDE
 #else
