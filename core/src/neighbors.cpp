@@ -27,11 +27,17 @@ void NeighborList::allow_growth(double factor) {
 // The linked-cell grid over the particles' bounding box: cells at least as
 // wide as the largest cut-off 2 r_max + skin, so the 27 surrounding cells hold
 // every candidate; widened if particles are spread so thinly that the cell
-// count would exceed a few per particle. Cells are numbered z, then y, then x.
+// count would exceed a few per particle. Cells are numbered with the axis of
+// most cells outermost and the one of fewest innermost (ties: x before y
+// before z), so that neighbouring cells, and the particles sorted by cell,
+// lie as close in memory as the box allows: a bed long in x had its rows in
+// z a whole x-y layer apart (a few MB at a million particles, past the
+// caches), now a y-z slab.
 struct NeighborList::Grid {
   Vec3 lo;
   double cell = 1;
   std::array<std::int64_t, 3> dims{1, 1, 1};
+  std::array<std::int64_t, 3> stride{1, 1, 1};  // index = sum of c_d stride_d
 
   Grid() = default;
   Grid(const ParticleArrays& p, double skin) : Grid(p.position(), p.radius(), p.size(), skin) {}
@@ -60,8 +66,37 @@ struct NeighborList::Grid {
     while (count(cell) > 4.0 * static_cast<double>(n) + 64) cell *= 1.26;
     for (int d = 0; d < 3; ++d)
       dims[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::floor(extent[d] / cell)) + 1;
+    set_strides();
+  }
+  // The numbering from dims alone (a grid copied by its dims numbers its
+  // cells the same way).
+  void set_strides() {
+    std::array<std::size_t, 3> axis{0, 1, 2};  // innermost first
+    std::stable_sort(axis.begin(), axis.end(), [&](std::size_t a, std::size_t b) { return dims[a] < dims[b]; });
+    std::int64_t s = 1;
+    for (std::size_t a : axis) {
+      stride[a] = s;
+      s *= dims[a];
+    }
   }
   std::int64_t count() const { return dims[0] * dims[1] * dims[2]; }
+  // The cell's coordinate along axis d.
+  std::int64_t coord_of_cell(std::int64_t c, std::size_t d) const { return (c / stride[d]) % dims[d]; }
+  // The 13 neighbour offsets whose cells have a higher index than the cell's
+  // own (for a neighbour inside the grid, o . stride is the index
+  // difference), in ascending order of that difference.
+  std::vector<std::array<std::int64_t, 3>> forward_offsets() const {
+    std::vector<std::array<std::int64_t, 3>> forward;
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+          if (dx * stride[0] + dy * stride[1] + dz * stride[2] > 0) forward.push_back({dx, dy, dz});
+    auto delta = [&](const std::array<std::int64_t, 3>& o) {
+      return o[0] * stride[0] + o[1] * stride[1] + o[2] * stride[2];
+    };
+    std::sort(forward.begin(), forward.end(), [&](const auto& a, const auto& b) { return delta(a) < delta(b); });
+    return forward;
+  }
   std::int64_t coord(const Vec3& x, int d) const {
     // Clamped as a double first: a position far outside or not finite casts to no integer.
     const double s = (x[d] - lo[d]) / cell;
@@ -71,7 +106,7 @@ struct NeighborList::Grid {
     return static_cast<std::int64_t>(s);
   }
   std::int64_t index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
-    return (cz * dims[1] + cy) * dims[0] + cx;
+    return cx * stride[0] + cy * stride[1] + cz * stride[2];
   }
   // Calls f(cell) for every cell that holds points within R of y along each
   // axis (the box around the ball; clamped to the grid, like coord).
@@ -239,6 +274,7 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   }
   Grid grid;
   grid.lo = check_.lo, grid.cell = check_.cell, grid.dims = check_.dims;
+  grid.set_strides();
   // Touching as the contact loop decides it (|x_ij|^2 < (r_i + r_j)^2), with
   // a margin of a millionth for rounding.
   auto touches_unlisted = [&](std::uint32_t i, std::uint32_t j) {
@@ -352,11 +388,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
   group_by_cell(cell_of, ncell, cell_start_, cell_items_);
 
   // Forward neighbour cells in ascending index order.
-  std::vector<std::array<std::int64_t, 3>> forward;
-  for (std::int64_t dz = 0; dz <= 1; ++dz)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        if (dz > 0 || dy > 0 || (dy == 0 && dx > 0)) forward.push_back({dx, dy, dz});
+  const std::vector<std::array<std::int64_t, 3>> forward = grid.forward_offsets();
 
   const int threads = blocks_wanted_, nb = n >= 4096 ? threads : 1;
   local_first_.resize(static_cast<std::size_t>(nb));
@@ -379,10 +411,10 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
       const std::uint32_t c = cell_of[i];
       std::size_t nr = 0, candidates = 0;
       ranges[nr++] = {static_cast<std::uint32_t>(a) + 1, start[c + 1]};
-      const std::int64_t cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
+      const std::int64_t cx = grid.coord_of_cell(c, 0), cy = grid.coord_of_cell(c, 1), cz = grid.coord_of_cell(c, 2);
       for (const auto& o : forward) {
         const std::int64_t X = cx + o[0], Y = cy + o[1], Z = cz + o[2];
-        if (X < 0 || X >= dims[0] || Y < 0 || Y >= dims[1] || Z >= dims[2]) continue;
+        if (X < 0 || X >= dims[0] || Y < 0 || Y >= dims[1] || Z < 0 || Z >= dims[2]) continue;
         const auto q = static_cast<std::size_t>(grid.index(X, Y, Z));
         if (start[q + 1] > start[q]) ranges[nr++] = {start[q], start[q + 1]};
       }

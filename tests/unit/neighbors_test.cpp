@@ -67,6 +67,44 @@ TEST(Neighbors, LinkedCellsFindExactlyThePairsWithinTheCutOffForPolydisperseRadi
   }
 }
 
+// The cells are numbered with the axis of most cells outermost: a box long
+// in x, in y or in z, sorted by cell or not, gives exactly the pairs within
+// the cut-off, each once, in (i, j) order.
+TEST(Neighbors, BoxesLongAlongEachAxisFindExactlyThePairsInOrder) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (bool sort_first : {false, true}) {
+      ParticleArrays p;
+      std::mt19937_64 rng(static_cast<unsigned>(40 + axis));
+      std::uniform_real_distribution<double> u(0, 1), rad(20e-6, 80e-6);
+      p.resize(2500);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        Vec3 x(0.5e-3 * u(rng), 0.5e-3 * u(rng), 0.5e-3 * u(rng));
+        x[axis] *= 10;  // 5 mm along the long axis
+        p.position()[i] = x;
+        p.radius()[i] = rad(rng);
+      }
+      NeighborList nl;
+      nl.request(20e-6);
+      nl.set_blocks(3);
+      if (sort_first)
+        nl.sort_and_build(p, [&](const std::vector<std::uint32_t>& order) { p.permute(order); });
+      else
+        nl.build(p);
+      std::set<std::pair<std::uint32_t, std::uint32_t>> got;
+      for (std::size_t k = 0; k < nl.size(); ++k) {
+        if (k > 0) {
+          ASSERT_TRUE(nl.first()[k - 1] < nl.first()[k] ||
+                      (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]))
+              << "axis " << axis << ", sorted " << sort_first << ", pair " << k;
+        }
+        got.insert({nl.first()[k], nl.second()[k]});
+      }
+      EXPECT_EQ(got.size(), nl.size());
+      EXPECT_EQ(got, brute(p, 20e-6)) << "axis " << axis << ", sorted " << sort_first;
+      EXPECT_GT(nl.size(), 3000u);
+    }
+}
+
 TEST(Neighbors, RebuildWhenTwoParticlesCouldHaveClosedTheSkin) {
   ParticleArrays p;
   random_particles(p, 100, 1e-3, 4);

@@ -83,7 +83,8 @@ class NeighborList {
   // Steps at which some particles were out of their skins and the list was
   // kept because none of them touched an unlisted particle.
   std::int64_t kept_by_check() const { return kept_; }
-  // A stable order of the particles by cell (z, then y, then x), for
+  // A stable order of the particles by cell (cells numbered with the axis of
+  // most cells outermost, of fewest innermost: neighbors.cpp, Grid), for
   // reordering them so that neighbours are close in memory.
   std::vector<std::uint32_t> spatial_order(const ParticleArrays& p) const;
   // Builds the candidate list with linked cells.

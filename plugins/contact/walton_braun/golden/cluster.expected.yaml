@@ -121,7 +121,7 @@ snapshots:
         force: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
         torque: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
     series:
-      watchdog.kinetic_energy: 4.9342563178128443e-10
+      watchdog.kinetic_energy: 4.9342563178128433e-10
       watchdog.max_overlap: 3.2399233005788980e-02
       wall_contacts.z_lo_contacts: 2.0000000000000000e+00
       wall_contacts.z_lo_clearance: -1.0049720010889098e-06
@@ -233,7 +233,7 @@ snapshots:
         force: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
         torque: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
     series:
-      watchdog.kinetic_energy: 2.6356373667929494e-10
+      watchdog.kinetic_energy: 2.6356373667929489e-10
       watchdog.max_overlap: 0.0000000000000000e+00
       wall_contacts.z_lo_contacts: 0.0000000000000000e+00
       wall_contacts.z_lo_clearance: 9.0186459812016093e-06
