@@ -39,7 +39,11 @@ struct NeighborList::Grid {
   std::array<std::int64_t, 3> dims{1, 1, 1};
   std::array<std::int64_t, 3> stride{1, 1, 1};  // index = sum of c_d stride_d
 
-  Grid() = default;
+  // A grid kept by its box and cell (the check's copy of the build's).
+  Grid(const Vec3& box_lo, double width, const std::array<std::int64_t, 3>& counts)
+      : lo(box_lo), cell(width), dims(counts) {
+    set_strides();
+  }
   Grid(const ParticleArrays& p, double skin) : Grid(p.position(), p.radius(), p.size(), skin) {}
   Grid(const Vec3* x, const double* radius, std::size_t n, double skin) {
     lo = n ? x[0] : Vec3::Zero();
@@ -68,7 +72,7 @@ struct NeighborList::Grid {
       dims[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::floor(extent[d] / cell)) + 1;
     set_strides();
   }
-  // The numbering from dims alone (a grid copied by its dims numbers its
+  // The numbering from dims alone (a grid rebuilt from its dims numbers its
   // cells the same way).
   void set_strides() {
     std::array<std::size_t, 3> axis{0, 1, 2};  // innermost first
@@ -86,14 +90,14 @@ struct NeighborList::Grid {
   // own (for a neighbour inside the grid, o . stride is the index
   // difference), in ascending order of that difference.
   std::vector<std::array<std::int64_t, 3>> forward_offsets() const {
+    auto delta = [&](const std::array<std::int64_t, 3>& o) {
+      return o[0] * stride[0] + o[1] * stride[1] + o[2] * stride[2];
+    };
     std::vector<std::array<std::int64_t, 3>> forward;
     for (std::int64_t dz = -1; dz <= 1; ++dz)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dx = -1; dx <= 1; ++dx)
-          if (dx * stride[0] + dy * stride[1] + dz * stride[2] > 0) forward.push_back({dx, dy, dz});
-    auto delta = [&](const std::array<std::int64_t, 3>& o) {
-      return o[0] * stride[0] + o[1] * stride[1] + o[2] * stride[2];
-    };
+          if (delta({dx, dy, dz}) > 0) forward.push_back({dx, dy, dz});
     std::sort(forward.begin(), forward.end(), [&](const auto& a, const auto& b) { return delta(a) < delta(b); });
     return forward;
   }
@@ -272,9 +276,7 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
     for (std::size_t j = 0; j < n; ++j) check_.reach = std::max(check_.reach, r[j] + h[j]);
     check_.ready = true;
   }
-  Grid grid;
-  grid.lo = check_.lo, grid.cell = check_.cell, grid.dims = check_.dims;
-  grid.set_strides();
+  const Grid grid(check_.lo, check_.cell, check_.dims);
   // Touching as the contact loop decides it (|x_ij|^2 < (r_i + r_j)^2), with
   // a margin of a millionth for rounding.
   auto touches_unlisted = [&](std::uint32_t i, std::uint32_t j) {

@@ -38,14 +38,30 @@ void lattice(ParticleArrays& p, double a, double R) {
     p.radius()[i] = R;
   }
 }
+// The list's pairs as a set.
+std::set<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const NeighborList& nl) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::size_t k = 0; k < nl.size(); ++k) s.insert({nl.first()[k], nl.second()[k]});
+  return s;
+}
 // The touching pairs (closer than r_i + r_j) the list lacks, and how many touch.
 std::pair<std::size_t, std::size_t> missing_touching_pairs(const NeighborList& nl, const ParticleArrays& p) {
-  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
-  for (std::size_t k = 0; k < nl.size(); ++k) listed.insert({nl.first()[k], nl.second()[k]});
+  const auto listed = listed_pairs(nl);
   const auto touching = brute(p, 0);
   std::size_t missing = 0;
   for (const auto& pair : touching) missing += listed.count(pair) == 0;
   return {missing, touching.size()};
+}
+// Whether the list is in (i, j) order (grouped by i, j ascending); `bad` is
+// the first pair out of order.
+bool in_pair_order(const NeighborList& nl, std::size_t& bad) {
+  for (std::size_t k = 1; k < nl.size(); ++k)
+    if (!(nl.first()[k - 1] < nl.first()[k] ||
+          (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]))) {
+      bad = k;
+      return false;
+    }
+  return true;
 }
 }  // namespace
 
@@ -90,15 +106,9 @@ TEST(Neighbors, BoxesLongAlongEachAxisFindExactlyThePairsInOrder) {
         nl.sort_and_build(p, [&](const std::vector<std::uint32_t>& order) { p.permute(order); });
       else
         nl.build(p);
-      std::set<std::pair<std::uint32_t, std::uint32_t>> got;
-      for (std::size_t k = 0; k < nl.size(); ++k) {
-        if (k > 0) {
-          ASSERT_TRUE(nl.first()[k - 1] < nl.first()[k] ||
-                      (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]))
-              << "axis " << axis << ", sorted " << sort_first << ", pair " << k;
-        }
-        got.insert({nl.first()[k], nl.second()[k]});
-      }
+      std::size_t bad = 0;
+      ASSERT_TRUE(in_pair_order(nl, bad)) << "axis " << axis << ", sorted " << sort_first << ", pair " << bad;
+      const auto got = listed_pairs(nl);
       EXPECT_EQ(got.size(), nl.size());
       EXPECT_EQ(got, brute(p, 20e-6)) << "axis " << axis << ", sorted " << sort_first;
       EXPECT_GT(nl.size(), 3000u);
@@ -451,14 +461,9 @@ TEST(Neighbors, AdaptiveSkinsListExactlyThePairsWithinEachPairsOwnCutOff) {
       EXPECT_GT(between, 100u);
       EXPECT_GT(nl.fast_particles(), 200u);
       EXPECT_LT(nl.fast_particles(), 500u);  // only the fast tenth
-      std::set<std::pair<std::uint32_t, std::uint32_t>> got;
-      for (std::size_t k = 0; k < nl.size(); ++k) {
-        if (k > 0) {
-          ASSERT_TRUE(nl.first()[k - 1] < nl.first()[k] ||
-                      (nl.first()[k - 1] == nl.first()[k] && nl.second()[k - 1] < nl.second()[k]));
-        }
-        got.insert({nl.first()[k], nl.second()[k]});
-      }
+      std::size_t bad = 0;
+      ASSERT_TRUE(in_pair_order(nl, bad)) << "pair " << bad;
+      const auto got = listed_pairs(nl);
       EXPECT_EQ(got.size(), nl.size());
       EXPECT_EQ(got, brute_adaptive(p, nl)) << "sorted " << sort_first << ", " << blocks << " blocks";
     }
