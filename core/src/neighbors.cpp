@@ -257,7 +257,7 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   const Vec3* x0 = x_at_build_.data();
   const double* h = half_skin_.data();
   const double* r = p.radius();
-  const std::size_t max_out = max_out_of_skin();
+  const std::size_t max_out = max_out_of_skin(n);
   if (!u.allFinite() || max_out == 0) return true;
   std::vector<std::uint32_t>& out = check_.out;
   out.clear();

@@ -157,6 +157,7 @@ TEST(Neighbors, AParticleOutOfItsSkinKeepsTheListUntilItTouchesOneItIsNotListedW
   }
   NeighborList nl;
   nl.request(skin);
+  nl.limit_out_of_skin(NeighborList::kDefaultMaxOutOfSkin);  // as given by a scene (6 particles would allow 0)
   nl.build(p);
   ASSERT_EQ(nl.size(), 0u);
   const Vec3 carried(0, 0, 3e-3);
@@ -206,7 +207,7 @@ TEST(Neighbors, MoreThanAFewParticlesOutOfTheirSkinsRebuild) {
   NeighborList wide;
   wide.request(skin);
   wide.limit_out_of_skin(k + 1);
-  EXPECT_EQ(wide.max_out_of_skin(), k + 1);
+  EXPECT_EQ(wide.max_out_of_skin(p.size()), k + 1);
   for (std::size_t i = 0; i <= k; ++i) p.position()[7 * i].z() -= (i % 2 || i == k ? 0.8 : -0.8) * skin;
   wide.build(p);
   for (std::size_t i = 0; i <= k; ++i) p.position()[7 * i].z() += (i % 2 || i == k ? 0.8 : -0.8) * skin;
@@ -223,6 +224,37 @@ TEST(Neighbors, MoreThanAFewParticlesOutOfTheirSkinsRebuild) {
   classic.build(p);
   p.position()[0].z() += 0.6 * skin, p.position()[7].z() -= 0.6 * skin;
   EXPECT_TRUE(classic.needs_rebuild(p));
+}
+
+// Without a request (the scene gives no max_out_of_skin) a scene of fewer
+// than 512 particles keeps its list for an eighth of them out, not 64: in a
+// box of 64 particles, 64 out cost 1.8x the run time of 8 (each checked
+// against nearly every other at every step; docs/performance.md). A value
+// the scene gives is taken as it is.
+TEST(Neighbors, WithoutARequestASmallSceneKeepsItsListForAnEighthOfItsParticlesOut) {
+  NeighborList defaults;
+  EXPECT_EQ(defaults.max_out_of_skin(40), 5u);
+  EXPECT_EQ(defaults.max_out_of_skin(512), NeighborList::kDefaultMaxOutOfSkin);
+  EXPECT_EQ(defaults.max_out_of_skin(30000), NeighborList::kDefaultMaxOutOfSkin);
+  NeighborList given;
+  given.limit_out_of_skin(64);
+  EXPECT_EQ(given.max_out_of_skin(40), 64u);
+
+  const double skin = 20e-6, R = 50e-6, a = 4 * R;  // 40 particles apart, no contact
+  ParticleArrays p;
+  p.resize(40);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t row = i / 4, column = i % 4;
+    p.position()[i] = a * Vec3(double(column), double(row), 0);
+    p.radius()[i] = R;
+  }
+  NeighborList nl;
+  nl.request(skin);
+  nl.build(p);
+  for (std::size_t i = 0; i < 5; ++i) p.position()[7 * i].z() += (i % 2 ? 0.8 : -0.8) * skin;
+  EXPECT_FALSE(nl.needs_rebuild(p));  // 5 out: kept
+  p.position()[std::size_t{7} * 5].z() += 0.8 * skin;
+  EXPECT_TRUE(nl.needs_rebuild(p));  // 6 out: rebuilt
 }
 
 TEST(Neighbors, TwoParticlesFarFromWhereTheyWereBuiltAreCheckedAgainstEachOther) {

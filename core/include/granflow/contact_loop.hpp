@@ -87,7 +87,7 @@ constexpr int memory_of() {
 // `width` values: the tangential spring and the law's memory) at setup,
 // with the law's `skin` parameter or, when the scene leaves it out, 0.2 of
 // the largest particle diameter, its `skin_growth` for fast particles and
-// its `max_out_of_skin` (granflow/neighbors.hpp).
+// its `max_out_of_skin` when the scene gives it (granflow/neighbors.hpp).
 inline constexpr double kDefaultSkinGrowth = 4;
 inline void request_neighbors(State& st, const Parameters& p, int width = kSpringWidth) {
   if (p.has("skin"))
@@ -95,8 +95,9 @@ inline void request_neighbors(State& st, const Parameters& p, int width = kSprin
   else
     st.neighbors.request_relative(0.2);
   st.neighbors.allow_growth(p.has("skin_growth") ? p.number("skin_growth") : kDefaultSkinGrowth);
-  st.neighbors.limit_out_of_skin(p.has("max_out_of_skin") ? static_cast<std::size_t>(p.integer("max_out_of_skin"))
-                                                          : NeighborList::kDefaultMaxOutOfSkin);
+  // (not given: no request, so the list's default, which follows the particle count)
+  if (p.given("max_out_of_skin"))
+    st.neighbors.limit_out_of_skin(static_cast<std::size_t>(p.integer("max_out_of_skin")));
   if (st.contact_history.width() < width) st.contact_history.set_width(width);
 }
 

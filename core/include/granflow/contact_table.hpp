@@ -98,12 +98,12 @@ ParamSchema LawParameters<Input>::component_schema() const {
       .describe(
           "the most a fast particle's skin grows, as a multiple of skin (1: every skin fixed; docs/performance.md)");
   s.integer("max_out_of_skin")
-      .default_integer(static_cast<std::int64_t>(NeighborList::kDefaultMaxOutOfSkin))
       .at_least(0)
       .at_most(100000)
       .describe(
           "how many particles may be out of their skins while the neighbour list is kept, each checked for a "
-          "contact it is not listed with at every step (0: rebuild as soon as one is out, the classic rule)");
+          "contact it is not listed with at every step (0: rebuild as soon as one is out, the classic rule; "
+          "default: 64, or an eighth of the particles when that is fewer)");
   add_pair_and_wall_lists(s, overrides());
   return s;
 }

@@ -76,10 +76,16 @@ class NeighborList {
   // How many particles may be out of their skins while the list is kept
   // (each checked at every step); 0: rebuild as soon as one is out. The
   // smallest request wins (several contact laws).
-  // With no request, kDefaultMaxOutOfSkin.
+  // With no request, kDefaultMaxOutOfSkin, or an eighth of the particles
+  // when that is fewer: in a scene of a few dozen particles, checking most
+  // of them against each other at every step cost more than the builds it
+  // saved (a 64-particle box: 1.8x slower with 64 than with 8 or fewer,
+  // docs/performance.md), while no scene of 512 or more changes.
   static constexpr std::size_t kDefaultMaxOutOfSkin = 64;
   void limit_out_of_skin(std::size_t count) { max_out_ = std::min(max_out_, count); }
-  std::size_t max_out_of_skin() const { return max_out_ == kNoRequest ? kDefaultMaxOutOfSkin : max_out_; }
+  std::size_t max_out_of_skin(std::size_t particles) const {
+    return max_out_ == kNoRequest ? std::min(kDefaultMaxOutOfSkin, particles / 8) : max_out_;
+  }
   // Steps at which some particles were out of their skins and the list was
   // kept because none of them touched an unlisted particle.
   std::int64_t kept_by_check() const { return kept_; }

@@ -289,7 +289,7 @@ snapshots:
         force: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
         torque: [0.0000000000000000e+00, 0.0000000000000000e+00, 0.0000000000000000e+00]
     series:
-      watchdog.kinetic_energy: 2.6986674278333183e-10
+      watchdog.kinetic_energy: 2.6986674278333189e-10
       watchdog.max_overlap: 2.9398325914727304e-02
       wall_contacts.z_lo_contacts: 1.0000000000000000e+00
       wall_contacts.z_lo_clearance: -1.3229246661627286e-06
