@@ -4,7 +4,9 @@
 #   2. the layout: every C++ file as .clang-format lays it out (clang-format
 #      --dry-run; fix with: git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i);
 #   3. clang-tidy with .clang-tidy (bugprone, performance, identifier naming)
-#      on the core, the plugins and the app, warnings as errors.
+#      on the core, the plugins, the app and the tests, warnings as errors
+#      (not tests/fuzz: its targets are built apart, by clang with libFuzzer
+#      (tools/fuzz.sh), and are in no compile_commands.json of the build).
 # Needs a configured build tree with compile_commands.json: ./build, or
 # $GRANFLOW_BUILD_DIR (tools/build.sh makes it). Exits non-zero on any finding.
 #   bash tools/check.sh
@@ -28,7 +30,7 @@ if [ ! -f "$build/compile_commands.json" ]; then
   echo "tools/check.sh: no $build/compile_commands.json; build first (bash tools/build.sh)" >&2
   exit 1
 fi
-mapfile -t units < <(git ls-files 'core/src/*.cpp' 'plugins/*.cpp' 'apps/*.cpp')
+mapfile -t units < <(git ls-files 'core/src/*.cpp' 'plugins/*.cpp' 'apps/*.cpp' 'tests/*.cpp' ':!tests/fuzz')
 # (-Wno-error: the build's -Werror, for GCC's warnings, is not clang-tidy's business;
 # xargs -P runs one clang-tidy per file on every core; -quiet drops the
 # per-file summary lines, so what is printed is what is wrong)

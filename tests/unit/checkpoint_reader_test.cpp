@@ -35,7 +35,7 @@ const char* kScene =
 fs::path real_checkpoint(const TempDir& d) {
   auto b = gftest::build(kScene, d.path());
   b->sim->advance(3);
-  const fs::path file = d.path() / "checkpoint.h5";
+  fs::path file = d.path() / "checkpoint.h5";
   b->sim->write_checkpoint(file);
   return file;
 }

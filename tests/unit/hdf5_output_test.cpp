@@ -104,6 +104,7 @@ std::vector<std::string> attr_strings(hid_t f, const std::string& obj, const std
   H5Tset_cset(t, H5T_CSET_UTF8);
   H5Aread(a, t, ptrs.data());
   std::vector<std::string> out;
+  out.reserve(ptrs.size());
   for (char* p : ptrs) out.emplace_back(p ? p : "");
   H5Dvlen_reclaim(t, s, H5P_DEFAULT, ptrs.data());
   H5Tclose(t);
@@ -291,7 +292,7 @@ TEST(Hdf5Output, GasFieldsAreWrittenOnTheGridAndInTheXdmf) {
   // Each value says which cell (and component) it belongs to.
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i) {
-      const std::size_t cell = static_cast<std::size_t>(i + 4 * k);
+      const auto cell = static_cast<std::size_t>(i) + 4 * static_cast<std::size_t>(k);
       grid.data(eps)[cell] = 0.4 + 0.01 * i + 0.1 * k;
       for (int c = 0; c < 3; ++c) grid.data(u)[3 * cell + static_cast<std::size_t>(c)] = 100 * k + 10 * i + c;
     }

@@ -30,11 +30,16 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute(const ParticleArrays& p,
     }
   return s;
 }
+// Site i of a 10 x 10 x 10 lattice of pitch a (x fastest).
+Vec3 lattice_site(std::size_t i, double a) {
+  const std::size_t ix = i % 10, iy = (i / 10) % 10, iz = i / 100;
+  return a * Vec3(double(ix), double(iy), double(iz));
+}
 // 10 x 10 x 10 particles of radius R, a apart.
 void lattice(ParticleArrays& p, double a, double R) {
   p.resize(1000);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    p.position()[i] = lattice_site(i, a);
     p.radius()[i] = R;
   }
 }
@@ -512,8 +517,7 @@ TEST(Neighbors, AdaptiveSkinsNeverMissATouchingPairAndRebuildLessOften) {
     p.resize(1100);
     std::mt19937_64 rng(13);
     std::uniform_real_distribution<double> u(-1, 1), pos(0, 10 * a);
-    for (std::size_t i = 0; i < 1000; ++i)
-      p.position()[i] = a * Vec3(double(i % 10), double((i / 10) % 10), double(i / 100));
+    for (std::size_t i = 0; i < 1000; ++i) p.position()[i] = lattice_site(i, a);
     for (std::size_t i = 1000; i < p.size(); ++i) {  // a granular gas, partly inside the lattice
       p.position()[i] = Vec3(pos(rng), pos(rng), 0.5 * pos(rng) + 8 * a);
       p.velocity()[i] = Vec3(u(rng), u(rng), u(rng)).normalized() * 1.0;

@@ -31,7 +31,7 @@ std::string spring_scene(const std::string& plugins_block) {
 
 // A folder next to the scene holding a plugin, as a downloaded scene would bring it.
 fs::path bring_plugin(const TempDir& d, const std::string& folder) {
-  const fs::path dir = d.path() / folder;
+  fs::path dir = d.path() / folder;
   fs::create_directories(dir);
   fs::copy_file(gftest::test_plugin_dir() / "granflow_harmonic_spring.so", dir / "granflow_harmonic_spring.so");
   return dir;

@@ -103,9 +103,9 @@ TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
   for (int i = 0; i < 4; ++i) s.add_particle(0, 1e-3 * (i + 1), Vec3(i, 0, 0));
   s.walls = box_walls(Vec3::Zero(), Vec3::Ones());
   s.wall_history_width = 3;
-  s.wall_history.assign(4 * 6 * 3, 0.0);
-  s.wall_history[(2 * 6 + 4) * 3] = 7.0;  // particle 2, wall z_lo (in contact)
-  s.wall_history[(3 * 6 + 1) * 3] = 5.0;  // particle 3, not in contact: dropped
+  s.wall_history.assign(std::size_t{4} * 6 * 3, 0.0);
+  s.wall_history[std::size_t{2 * 6 + 4} * 3] = 7.0;  // particle 2, wall z_lo (in contact)
+  s.wall_history[std::size_t{3 * 6 + 1} * 3] = 5.0;  // particle 3, not in contact: dropped
   s.wall_contacts.assign(4, 0);
   s.wall_contacts[2] = 1u << 4;
   s.contact_history.set_width(1);
@@ -117,8 +117,8 @@ TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
   EXPECT_EQ(s.particles.id()[0], 3);
   EXPECT_DOUBLE_EQ(s.particles.radius()[1], 3e-3);
   EXPECT_EQ(s.particles.position()[3], Vec3(0, 0, 0));
-  EXPECT_DOUBLE_EQ(s.wall_history[(1 * 6 + 4) * 3], 7.0);  // followed particle 2, now at 1
-  EXPECT_DOUBLE_EQ(s.wall_history[(0 * 6 + 1) * 3], 0.0);  // particle 3, now at 0, had no contact
+  EXPECT_DOUBLE_EQ(s.wall_history[std::size_t{1 * 6 + 4} * 3], 7.0);  // followed particle 2, now at 1
+  EXPECT_DOUBLE_EQ(s.wall_history[std::size_t{0 * 6 + 1} * 3], 0.0);  // particle 3, now at 0, had no contact
   EXPECT_EQ(s.wall_contacts[1], 1u << 4);
   EXPECT_EQ(s.wall_contacts[2], 0u);
   // (0,3) -> (3,0); (1,2) -> (2,1): the slots remember their pairs.

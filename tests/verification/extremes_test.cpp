@@ -63,7 +63,8 @@ std::string bed(const std::string& contact, double dt, const std::string& extra 
   std::string particles;
   const double a = 111e-6;
   for (int k = 0; k < 64; ++k) {
-    const double x = 0.3e-3 + a * (k % 4), y = 0.3e-3 + a * ((k / 4) % 4), z = 55.5e-6 + a * (k / 16);
+    const int ix = k % 4, iy = (k / 4) % 4, iz = k / 16;  // a 4 x 4 x 4 lattice
+    const double x = 0.3e-3 + a * ix, y = 0.3e-3 + a * iy, z = 55.5e-6 + a * iz;
     particles += fmt("      - {species: %s, radius: 55 um, position: [%.17g, %.17g, %.17g], velocity: [%.3g, 0, 0]}\n",
                      k % 3 == 0 ? second_species : "glass", x, y, z, 0.01 * ((k % 5) - 2));
   }

@@ -218,7 +218,7 @@ TEST(GasSolver, GasColumnInAShakenClosedBoxFollowsItsAcceleration) {
   auto b = gftest::build(closed_box_gas(55, 11, "[3, 1, 38]", 0.1));
   const double w = 2 * kPi * 55, A = 11 * 9.81 / (w * w), dz = 12.54e-3 / 38;
   double worst = 0;
-  b->sim->advance(12 * 200);  // past the start-up
+  b->sim->advance(std::int64_t{12} * 200);  // past the start-up
   for (int k = 0; k < 400; ++k) {
     b->sim->advance(12);
     const double t = b->sim->time();
@@ -773,10 +773,11 @@ namespace {
 // the first centre at (x0, y0, z0): particle_list entries.
 std::string glass_lattice(int n, int nx, int ny, const char* radius, double x0, double y0, double z0, double pitch) {
   std::string particles;
-  for (int k = 0; k < n; ++k)
-    particles += std::string("      - {species: glass, radius: ") + radius + ", position: [" +
-                 sci(x0 + pitch * (k % nx)) + ", " + sci(y0 + pitch * ((k / nx) % ny)) + ", " +
-                 sci(z0 + pitch * (k / (nx * ny))) + "]}\n";
+  for (int k = 0; k < n; ++k) {
+    const int ix = k % nx, iy = (k / nx) % ny, iz = k / (nx * ny);
+    particles += std::string("      - {species: glass, radius: ") + radius + ", position: [" + sci(x0 + pitch * ix) +
+                 ", " + sci(y0 + pitch * iy) + ", " + sci(z0 + pitch * iz) + "]}\n";
+  }
   return particles;
 }
 }  // namespace
