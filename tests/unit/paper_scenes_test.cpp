@@ -18,7 +18,9 @@ namespace {
 const fs::path kPaper = gftest::source_dir() / "scenarios/paper";
 
 // Files that are fragments to `include:`, not scenes.
-bool is_fragment(const fs::path& p) { return p.filename() == "base_air.yaml"; }
+bool is_fragment(const fs::path& p) {
+  return p.filename() == "base_air.yaml" || p.filename() == "base_half_width.yaml";
+}
 
 std::vector<std::string> scene_files() {
   std::vector<std::string> out;

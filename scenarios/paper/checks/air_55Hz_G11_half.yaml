@@ -1,26 +1,17 @@
 # Candidate reduced scenes for the fast regression and the Gamma 9 series
 # (issue 14 items 4 and 6; docs/validation.md, "The fast regression"): the
-# reference scene in air at half of its width (4.125 mm, 15000 particles,
-# 12 gas cells across), for 1 s. Measured there against the reference.
+# reference scene in air at half of its width (base_half_width.yaml: 4.125 mm,
+# 15000 particles; 12 gas cells across), for 1 s. Measured there against the
+# reference.
 extends: ../air_55Hz_G11.yaml
+include: [base_half_width.yaml]
 
 simulation:
   end_time: 1 s
   output: runs/air_55Hz_G11_half
-  settle: {max_time: 1 s, speed: 5 mm/s}
   checkpoint: {every: 48077, keep: 1}
 
 components:
-  bed:
-    region_max: [4.125 mm, 0.65 mm, 19.9 mm]
-    groups:
-      - {species: bronze, count: 3750, radius: 55 um, sigma: 7.5 um, clip: 3}
-      - {species: glass, count: 11250, radius: 55 um, sigma: 7.5 um, clip: 3}
-  box:
-    hi: [4.125 mm, 0.65 mm, 39.6 mm]
   gas:
     hi: [4.125 mm, 0.65 mm, 40.92 mm]
     cells: [12, 1, 128]
-  segregation: {type: segregation, every: 2404}   # 0.005 s
-  series: {type: scalar_series, every: 2404}
-  snapshots: {type: hdf5, every: 24038}           # 0.05 s
