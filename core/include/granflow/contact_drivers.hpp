@@ -82,7 +82,6 @@ struct ContactScratch {
   };
   struct alignas(64) Block {
     std::vector<std::uint32_t> inner;  // the touching pairs
-    std::vector<std::uint8_t> ended;   // per pair: the contact ended this step
     std::vector<Deferred> deferred;
     Batch batch;
   };
@@ -149,9 +148,9 @@ template <class Law, bool kWall, class Coef>
 }
 
 // Two passes per block of the neighbour list (see neighbors.hpp):
-//  1. over all candidate pairs, without branches: which touch. Their indices
-//     are compacted into one list; a contact that ended has its history
-//     dropped (a rare, well-predicted branch).
+//  1. over all candidate pairs, scalar and without branches: which touch.
+//     Their indices are compacted into one list; a contact that ended has its
+//     history dropped (a rare, well-predicted branch).
 //  2. the contact law over the touching pairs only, a batch at a time
 //     (contact_batch). Forces on a pair's second particle when it lies in a
 //     later block are deferred and added after all blocks, in block order: no
@@ -191,37 +190,32 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
     const std::size_t count = blk.pair_end - blk.pair_begin;
     sc.inner.resize(count + 1);
     std::uint32_t* inner = sc.inner.data();
-    sc.ended.resize(count + 1);
-    std::uint8_t* ended = sc.ended.data();
-    // 1a. Which pairs touch now, and which stopped touching (a loop the
-    // compiler vectorises, with gathers; locals, not the lambda's captures:
-    // a load through the closure inside the loop stops it from vectorising).
+    // 1. Which pairs touch now, compacted into one list (branch-free); a
+    // contact that ended has its history dropped (rare, well predicted).
+    // Scalar on purpose: vectorised, it needs gathers of the two particles'
+    // positions and radii, slower than scalar loads on the AMD EPYC we
+    // measure on; fused with the compaction it saves a pass over the
+    // candidates too (x1.05-1.07, docs/performance.md).
     const auto* xd = reinterpret_cast<const double*>(x);  // Vec3 is three packed doubles
     const double* rd = r;
     const std::uint32_t* A = a + blk.pair_begin;
     const std::uint32_t* Bj = b + blk.pair_begin;
     std::uint8_t* now = touching + blk.pair_begin;
-#pragma omp simd
+    const std::size_t k0 = blk.pair_begin;
+    std::size_t ni = 0;
     for (std::size_t q = 0; q < count; ++q) {
       const std::size_t i = A[q], j = Bj[q];
       const double dx = xd[3 * i] - xd[3 * j], dy = xd[3 * i + 1] - xd[3 * j + 1], dz = xd[3 * i + 2] - xd[3 * j + 2];
       const double rs = rd[i] + rd[j];
       const std::uint8_t touch = dx * dx + dy * dy + dz * dz < rs * rs;
-      ended[q] = now[q] & !touch;
-      now[q] = touch;
-    }
-    // 1b. Compact the touching pairs (branch-free); drop the history of
-    // contacts that ended (rare, well predicted).
-    const std::size_t k0 = blk.pair_begin;
-    std::size_t ni = 0;
-    for (std::size_t q = 0; q < count; ++q) {
       inner[ni] = static_cast<std::uint32_t>(k0 + q);
-      ni += now[q];
-      if (ended[q]) {
+      ni += touch;
+      if (now[q] & !touch) {
         double* h = hist + stride * (k0 + q);
         h[0] = h[1] = h[2] = 0;
         for (int k = 0; k < kM; ++k) h[kSpringWidth + k] = 0;
       }
+      now[q] = touch;
     }
     sc.deferred.clear();
     ContactScratch::Batch& B = sc.batch;
