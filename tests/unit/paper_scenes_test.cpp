@@ -17,10 +17,9 @@ namespace {
 
 const fs::path kPaper = gftest::source_dir() / "scenarios/paper";
 
-// Files that are fragments to `include:`, not scenes.
-bool is_fragment(const fs::path& p) {
-  return p.filename() == "base_air.yaml" || p.filename() == "base_half_width.yaml";
-}
+// Files that are fragments to `include:`, not scenes: named base_*.yaml, the
+// convention Cli.ExampleScenesValidate also skips by (base.yaml itself is a scene).
+bool is_fragment(const fs::path& p) { return p.filename().string().starts_with("base_"); }
 
 std::vector<std::string> scene_files() {
   std::vector<std::string> out;

@@ -195,7 +195,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
     // Scalar on purpose: vectorised, it needs gathers of the two particles'
     // positions and radii, slower than scalar loads on the AMD EPYC we
     // measure on; fused with the compaction it saves a pass over the
-    // candidates too (x1.05-1.07, docs/performance.md).
+    // candidates too (x1.05-1.08, docs/performance.md).
     const auto* xd = reinterpret_cast<const double*>(x);  // Vec3 is three packed doubles
     const double* rd = r;
     const std::uint32_t* A = a + blk.pair_begin;
