@@ -14,6 +14,7 @@
 #include "granflow/simulation.hpp"
 #include "granflow/user_config.hpp"
 #include "granflow/version.hpp"
+#include "cli_numbers.hpp"
 #include "study.hpp"
 #include "sweep.hpp"
 
@@ -141,11 +142,9 @@ int cmd_run(const std::vector<std::string>& args, bool validate_only) {
     } else if (a == "--threads" && !validate_only) {
       if (i + 1 >= args.size()) throw Usage("--threads needs a count (0: all cores)");
       const std::string& v = args[++i];
-      char* end = nullptr;
-      const long t = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || t < 0 || t > 1024)
-        throw Usage("--threads needs a whole number from 0 (all cores) to 1024, got '" + v + "'");
-      opt.threads = static_cast<int>(t);
+      const auto t = whole_number(v, 0, 1024);
+      if (!t) throw Usage("--threads needs a whole number from 0 (all cores) to 1024, got '" + v + "'");
+      opt.threads = static_cast<int>(*t);
     } else if (a == "--restart" && !validate_only) {
       if (i + 1 >= args.size()) throw Usage("--restart needs a checkpoint file (a checkpoint_*.h5 a run wrote)");
       opt.restart = args[++i];

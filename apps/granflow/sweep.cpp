@@ -32,6 +32,7 @@
 #include "granflow/plugin_loader.hpp"
 #include "granflow/scenario.hpp"
 #include "granflow/simulation.hpp"
+#include "cli_numbers.hpp"
 
 extern char** environ;
 
@@ -365,12 +366,11 @@ Axis parse_axis(const std::string& key, const std::string& values, const std::ve
 }
 
 long parse_count(const std::string& option, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n < lo || n > hi)
+  const auto n = whole_number(v, lo, hi);
+  if (!n)
     throw InputError({}, option + " needs a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
                              ", got '" + v + "'");
-  return n;
+  return *n;
 }
 
 }  // namespace

@@ -78,8 +78,8 @@ TEST(Cli, UnreadableScenarioFiles) {
   CliResult u = run_cli("frobnicate");
   EXPECT_EQ(u.status, 2);
   EXPECT_NE(u.err.find("unknown command 'frobnicate'"), std::string::npos);
-  for (const char* bad : {"two", "-1", "3x", "2000"}) {
-    CliResult t = run_cli(std::string("run --threads ") + bad + " scene.yaml", d.path());
+  for (const char* bad : {"two", "-1", "3x", "2000", "+2", " 2", "2.0", "99999999999999999999"}) {
+    CliResult t = run_cli(std::string("run --threads '") + bad + "' scene.yaml", d.path());
     EXPECT_EQ(t.status, 2) << bad;
     EXPECT_NE(t.err.find("--threads needs a whole number from 0 (all cores) to 1024, got '" + std::string(bad) + "'"),
               std::string::npos)

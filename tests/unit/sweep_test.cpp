@@ -211,6 +211,17 @@ TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
   r = run_cli("sweep bed.yaml", d.path());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("needs at least one --vary"), std::string::npos) << r.err;
+  // Counts are read as `run --threads` reads them (apps/granflow/cli_numbers.hpp).
+  for (const char* option : {"--jobs", "--threads"})
+    for (const char* bad : {"0", "two", "3x", "+2", " 2", "2000", "99999999999999999999"}) {
+      r = run_cli(std::string("sweep bed.yaml --vary components.box.frequency=50 ") + option + " '" + bad + "'",
+                  d.path());
+      EXPECT_EQ(r.status, 1) << option << " " << bad;
+      EXPECT_NE(r.err.find(std::string(option) + " needs a whole number from 1 to 1024, got '" + bad + "'"),
+                std::string::npos)
+          << r.err;
+    }
+  EXPECT_FALSE(fs::exists(d.path() / "sw"));
 }
 
 // The --set values are part of the scene a checkpoint belongs to: a restart
