@@ -11,12 +11,16 @@
         particles only (said on stderr only when FIELD was asked for).
         The frame holds every particle of the snapshots drawn, or the
         heights --zrange gives (mm; the title counts those outside).
-    render.py mixing RUN_DIR
+    render.py mixing RUN_DIR [RUN_DIR ...]
         the segregation analysis's series: the Lacey mixing index and each
         species' mean height relative to the bed over time, the time the
         final state was reached marked. From the HDF5 file's series, or from
         RUN_DIR/series.csv when that has more rows (the source is written
-        on the plot).
+        on the plot). With several RUN_DIRs (e.g. one scene at two sizes):
+        one picture, mixing_compare.png in the first run's folder, of each
+        run's mixing index and of each run's first-minus-second species
+        mean height, a line per run named by its folder, from the analysis
+        --group names (default: the one named `segregation`, else the first).
     render.py phase RUN_DIR [RUN_DIR ...] [--out FILE]
         a phase diagram: Gamma against frequency, one marker per run and
         outcome (top, middle, bottom, mixed). Gamma and f come from the
@@ -232,6 +236,9 @@ def series_columns(run_dir, f, groups):
 
 
 def cmd_mixing(a):
+    if len(a.run_dirs) > 1:
+        return cmd_mixing_compare(a)
+    a.run_dir = a.run_dirs[0]
     f, path = open_run(a.run_dir, a.file)
     with f:
         groups = segregation_groups(f)
@@ -273,6 +280,49 @@ def cmd_mixing(a):
         fig.savefig(target)
         plt.close(fig)
         print(target)
+
+
+def cmd_mixing_compare(a):
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), dpi=a.dpi, sharex=True)
+    pair = None
+    for k, run_dir in enumerate(a.run_dirs):
+        f, path = open_run(run_dir, a.file)
+        with f:
+            groups = segregation_groups(f)
+            if not groups:
+                raise Failure(f"{path}: no mixing index in /series (add a `segregation` component to the scene)")
+            cols, source = series_columns(run_dir, f, groups)
+            species = [text(s) for s in f["species/names"][()]] if "species" in f else []
+        gname = a.group or ("segregation" if "segregation" in groups else groups[0])
+        if gname not in groups:
+            raise Failure(f"{path}: no segregation analysis '{gname}' in /series (it has {', '.join(groups)})")
+        print(f"render.py: mixing: {run_dir}: {len(cols['time'])} samples of {gname} from {source}", file=sys.stderr)
+        label = os.path.basename(os.path.abspath(run_dir))
+        colour = PALETTE[(k + 3) % len(PALETTE)] if k else "k"
+        t = cols["time"]
+        top.plot(t, cols[f"{gname}.mixing_index"], color=colour, label=label, linewidth=1.5)
+        keys = [f"{gname}.mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", s) for s in species]
+        keys = [key for key in keys if key in cols]
+        if len(keys) < 2:
+            raise Failure(f"{path}: {gname} has fewer than two species' mean heights")
+        if pair is None:
+            pair = species[:2]
+        elif species[:2] != pair:
+            raise Failure(f"{path}: its first two species are {species[:2]}, the first run's are {pair}")
+        bottom.plot(t, cols[keys[0]] - cols[keys[1]], color=colour, label=label, linewidth=1.5)
+    top.set_ylabel("Lacey mixing index")
+    top.set_ylim(-0.05, 1.1)
+    top.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
+    top.legend(loc="best", fontsize=8)
+    top.set_title("segregation: " + ", ".join(os.path.basename(os.path.abspath(r)) for r in a.run_dirs))
+    bottom.axhline(0.0, color="#999999", linewidth=0.8, linestyle=":")
+    bottom.set_ylabel(f"mean height / bed height:\n{pair[0]} minus {pair[1]}")
+    bottom.set_xlabel("t [s]")
+    fig.tight_layout()
+    target = os.path.join(pictures_dir(a.run_dirs[0], a.out), "mixing_compare.png")
+    fig.savefig(target)
+    plt.close(fig)
+    print(target)
 
 
 # ---- phase diagram ---------------------------------------------------------------
@@ -424,9 +474,12 @@ def main(argv):
     s.add_argument("--zrange", type=float, nargs=2, metavar=("ZMIN", "ZMAX"),
                    help="vertical extent of the frame in mm (default: all particles of the snapshots drawn); "
                         "the title counts the particles outside it")
-    m = sub.add_parser("mixing", parents=[common], help="mixing index and mean heights over time")
-    m.add_argument("run_dir")
-    m.add_argument("--out", help="folder for the picture (default RUN_DIR/pictures)")
+    m = sub.add_parser("mixing", parents=[common], help="mixing index and mean heights over time (of one run, "
+                                                            "or several drawn together)")
+    m.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    m.add_argument("--out", help="folder for the picture (default the first RUN_DIR's pictures/)")
+    m.add_argument("--group", help="with several RUN_DIRs: the segregation analysis drawn (default `segregation` "
+                                   "where the runs have one, else each run's first)")
     ph = sub.add_parser("phase", parents=[common], help="Gamma against frequency, a marker per outcome")
     ph.add_argument("run_dirs", nargs="+")
     ph.add_argument("--out", help="PNG file (default: phase.png beside the first RUN_DIR)")

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """tools/render.py on small runs made here: the snapshot PNG has the size
 asked for and shows both species' colours, the gas arrows are drawn when a
-field is there, the mixing plot and the phase diagram are written, and bad
-input gives one clear error. Usage: render_test.py GRANFLOW_EXE RENDER_PY"""
+field is there, the mixing plot (of one run or two) and the phase diagram
+are written, and bad input gives one clear error. Usage: render_test.py GRANFLOW_EXE RENDER_PY"""
 import os
 import shutil
 import subprocess
@@ -114,6 +114,17 @@ with tempfile.TemporaryDirectory() as tmp:
           "mixing from series.csv, which has more rows than the HDF5 file: " + p.stderr.strip())
     if p.returncode == 0:
         check(mpimg.imread(p.stdout.strip()).shape[1] == 840, "mixing plot is 7 in x 120 dpi wide")
+
+    # Two runs in one picture: a line per run (the first black, the second red) in both panels.
+    p = run(["/usr/bin/python3", render, "mixing", *runs, "--out", os.path.join(tmp, "cmp")])
+    check(p.returncode == 0 and p.stdout.strip().endswith("cmp/mixing_compare.png"), "render.py mixing of two runs: " + p.stdout.strip())
+    check(p.stderr.count("samples of seg from") == 2, "each run's series read: " + p.stderr.strip())
+    if p.returncode == 0:
+        img = mpimg.imread(p.stdout.strip())
+        black, red = pixels_near(img, "#000000", 0.1), pixels_near(img, "#e06666", 0.12)
+        check(black > 300 and red > 300, f"both runs' lines drawn ({black} black and {red} red pixels)")
+    p = run(["/usr/bin/python3", render, "mixing", run_dir, os.path.join(tmp, "nothing")])
+    check(p.returncode == 1 and "nothing" in p.stderr, "a missing second run: a clear error: " + p.stderr.strip())
 
     phase = os.path.join(tmp, "phase.png")
     p = run(["/usr/bin/python3", render, "phase", *runs, "--out", phase])
