@@ -24,9 +24,13 @@
 // which gives u_f as a function of the two pressures; put into continuity,
 // one linear equation per cell in p (compressibility term + a Laplacian:
 // the exact Schur complement, since a_f is diagonal). The upwind face
-// densities rho* make it non-linear: Picard iterations, each a sparse
-// Cholesky solve (Eigen SimplicialLDLT), until the largest pressure change is
-// below `tolerance` x p0; not converging in `max_iterations` is a run error
+// densities rho* make it non-linear: Picard iterations, until the largest
+// pressure change is below `tolerance` x p0. The first iteration of a gas
+// step solves with a sparse Cholesky factorisation (Eigen SimplicialLDLT);
+// the later ones, whose matrices differ from it only by the upwind
+// densities, with conjugate gradients preconditioned by that factorisation
+// to 1% of the tolerance (a factorisation anew if that takes more than 20
+// steps). Not converging in `max_iterations` is a run error
 // naming the gas step, the cell and the change. Then the face fluxes of the
 // last solve update m_c (mass conserved to round-off, whatever the
 // tolerance), p_c = c^2 m_c / (alpha V eps), and the face velocities.
@@ -578,11 +582,16 @@ class CompressibleGas final : public Component {
         val[diag_slot_[b.unknown]] += b.K * scale;
         rhs[U] += (b.K * b.pressure - b.G) * scale;
       }
-      solver_.factorize(matrix_);
-      if (solver_.info() != Eigen::Success)
-        throw RunError("gas solver '" + instance_ + "': the pressure matrix could not be factorised at gas step " +
-                       std::to_string(steps_ + 1) + " (t = " + number_text(ctx.time) + " s)");
-      x = solver_.solve(rhs);
+      // The first iteration factorises; a later one differs from it only by
+      // the upwind face densities, so conjugate gradients preconditioned by
+      // that factorisation, from the last iterate, take a step or two.
+      if (iter == 0 || !refine(rhs, x)) {
+        solver_.factorize(matrix_);
+        if (solver_.info() != Eigen::Success)
+          throw RunError("gas solver '" + instance_ + "': the pressure matrix could not be factorised at gas step " +
+                         std::to_string(steps_ + 1) + " (t = " + number_text(ctx.time) + " s)");
+        x = solver_.solve(rhs);
+      }
       change = 0;
       for (std::size_t c = 0; c < nc; ++c) {
         const double next = x[static_cast<Eigen::Index>(unknown_[c])];
@@ -799,6 +808,49 @@ class CompressibleGas final : public Component {
     solver_.analyzePattern(matrix_);
     analysed_ = true;
     last_unknown_ = unknown_;
+  }
+
+  // Conjugate gradients on matrix_ x = rhs from x, preconditioned by the
+  // last factorisation (of a matrix close to this one: the same step's first
+  // Picard iteration). Stops when the preconditioned residual, which is about
+  // the error left, is below 1% of the Picard tolerance (the error of the
+  // direct solve itself is of that order); false after kMaxSteps without
+  // getting there (x is then to be solved anew).
+  // (The sums are plain loops: Eigen's vectorised reductions trip GCC 12's
+  // -Wmaybe-uninitialized inside its AVX-512 headers, an error in CI.)
+  bool refine(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
+    constexpr int kMaxSteps = 20;
+    const double target = 0.01 * tol_ * p0_;
+    const auto n = static_cast<std::size_t>(rhs.size());
+    auto dot = [n](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      double s = 0;
+      for (std::size_t i = 0; i < n; ++i) s += a.data()[i] * b.data()[i];
+      return s;
+    };
+    auto largest = [n](const Eigen::VectorXd& a) {
+      double m = 0;
+      for (std::size_t i = 0; i < n; ++i) m = std::max(m, std::fabs(a.data()[i]));
+      return m;
+    };
+    Eigen::VectorXd r = rhs - matrix_ * x;
+    Eigen::VectorXd z = solver_.solve(r);
+    Eigen::VectorXd d = z, q;
+    double rz = dot(r, z);
+    for (int k = 0; k < kMaxSteps; ++k) {
+      if (!std::isfinite(rz)) return false;
+      if (largest(z) <= target) return true;
+      q = matrix_ * d;
+      const double dq = dot(d, q);
+      if (!(dq > 0)) return false;  // (not positive definite: leave it to the factorisation)
+      const double step = rz / dq;
+      x += step * d;
+      r -= step * q;
+      z = solver_.solve(r);
+      const double rz_next = dot(r, z);
+      d = z + (rz_next / rz) * d;
+      rz = rz_next;
+    }
+    return largest(z) <= target;
   }
 
   // A face with a momentum equation: open, between two unknowns, and not
