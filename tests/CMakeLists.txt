@@ -117,6 +117,10 @@ add_test(NAME flight_heights
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/flight_heights_test.py $<TARGET_FILE:granflow>
                  ${CMAKE_SOURCE_DIR}/tools/flight_heights.py)
 set_tests_properties(flight_heights PROPERTIES LABELS tools TIMEOUT 120)
+add_test(NAME layers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/layers_test.py $<TARGET_FILE:granflow>
+                 ${CMAKE_SOURCE_DIR}/tools/layers.py)
+set_tests_properties(layers PROPERTIES LABELS tools TIMEOUT 120)
 add_test(NAME cycle_report
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/cycle_report_test.py
                  ${CMAKE_SOURCE_DIR}/tools/cycle_report.py)
