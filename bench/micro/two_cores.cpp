@@ -3,10 +3,16 @@
 // loop: compute-bound (eight multiply-add chains in registers), a stream over
 // 64 MB (read and write), and the same stream over 384 KB (in cache). A
 // ratio near 2 says the two cores do not slow each other for that kind of
-// work (docs/performance.md, "Two threads on this machine").
+// work (docs/performance.md, "Two threads on this machine"). Last, what the
+// threads of a parallel loop pay to hand data over: the round trip of a
+// cache line between two threads (each waits for the other's write), which
+// the loops above never do.
 //   g++ -O2 -march=native -pthread bench/micro/two_cores.cpp -o /tmp/two_cores && /tmp/two_cores
+//   /tmp/two_cores round-trip      (the last figure only, in about a second)
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <thread>
 #include <vector>
 static double compute(long n) {
@@ -40,7 +46,30 @@ double timed(int threads, F f) {
   for (auto& t : ts) t.join();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-int main() {
+// Round trip of one cache line between two threads, in ns: thread 0 writes
+// odd values, thread 1 answers with the next even one.
+static double ping_pong(long rounds) {
+  alignas(64) static std::atomic<long> flag{0};
+  flag = 0;
+  auto t0 = std::chrono::steady_clock::now();
+  std::thread other([&] {
+    for (long k = 0; k < rounds; ++k) {
+      while (flag.load(std::memory_order_acquire) != 2 * k + 1) {}
+      flag.store(2 * k + 2, std::memory_order_release);
+    }
+  });
+  for (long k = 0; k < rounds; ++k) {
+    flag.store(2 * k + 1, std::memory_order_release);
+    while (flag.load(std::memory_order_acquire) != 2 * k + 2) {}
+  }
+  other.join();
+  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / rounds;
+}
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "round-trip") {  // only the last figure
+    std::printf("cache line round trip between the two threads: %.0f ns\n", ping_pong(2000000));
+    return 0;
+  }
   volatile double sink = 0;
   for (int round = 0; round < 2; ++round) {
     double c1 = timed(1, [&] { sink = compute(400000000); }), c2 = timed(2, [&] { sink = compute(400000000); });
@@ -64,5 +93,6 @@ int main() {
     std::printf("stream 64 MB: 1 thread %.2f s, 2 threads %.2f s -> x%.2f (%.1f GB/s on 1)\n", m1, m2, 2 * m1 / m2,
                 40 * 2 * 64 * 1.048576e6 / m1 / 1e9);
     std::printf("in-cache 384 KB: 1 thread %.2f s, 2 threads %.2f s -> x%.2f\n", l1, l2, 2 * l1 / l2);
+    std::printf("cache line round trip between the two threads: %.0f ns\n", ping_pong(2000000));
   }
 }
