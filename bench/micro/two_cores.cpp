@@ -73,22 +73,15 @@ int main(int argc, char** argv) {
   volatile double sink = 0;
   for (int round = 0; round < 2; ++round) {
     double c1 = timed(1, [&] { sink = compute(400000000); }), c2 = timed(2, [&] { sink = compute(400000000); });
-    double m1 = timed(1, [&] {
-      std::vector<double> v(8 << 20, 1.0);
-      sink = stream(v, 40);
-    });
-    double m2 = timed(2, [&] {
-      std::vector<double> v(8 << 20, 1.0);
-      sink = stream(v, 40);
-    });
-    double l1 = timed(1, [&] {
-      std::vector<double> v(48 << 10, 1.0);
-      sink = stream(v, 6000);
-    });
-    double l2 = timed(2, [&] {
-      std::vector<double> v(48 << 10, 1.0);
-      sink = stream(v, 6000);
-    });
+    // Each thread streams over its own vector of `size` doubles, `reps` times.
+    auto streaming = [&](std::size_t size, int reps) {
+      return [&sink, size, reps] {
+        std::vector<double> v(size, 1.0);
+        sink = stream(v, reps);
+      };
+    };
+    double m1 = timed(1, streaming(8 << 20, 40)), m2 = timed(2, streaming(8 << 20, 40));
+    double l1 = timed(1, streaming(48 << 10, 6000)), l2 = timed(2, streaming(48 << 10, 6000));
     std::printf("compute: 1 thread %.2f s, 2 threads (twice the work) %.2f s -> x%.2f\n", c1, c2, 2 * c1 / c2);
     std::printf("stream 64 MB: 1 thread %.2f s, 2 threads %.2f s -> x%.2f (%.1f GB/s on 1)\n", m1, m2, 2 * m1 / m2,
                 40 * 2 * 64 * 1.048576e6 / m1 / 1e9);
