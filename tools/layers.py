@@ -83,9 +83,9 @@ def main():
                 sys.exit(f"layers: no snapshot in [{a.t_from}, {t_to}] s (the run's are {times[0]:g} to {times[-1]:g} s)")
             labels = [f"{a.t_from:g}-{t_to:g} s ({len(chosen[0])} snapshots)"]
         else:
-            wanted = a.at or [times[-1]]
-            chosen = [[keys[int(np.argmin(np.abs(times - t)))]] for t in wanted]
-            labels = [f"{float(np.asarray(snaps[c[0]].attrs['time']).ravel()[0]):.4g} s" for c in chosen]
+            nearest = [int(np.argmin(np.abs(times - t))) for t in (a.at or [times[-1]])]
+            chosen = [[keys[i]] for i in nearest]
+            labels = [f"{times[i]:.4g} s" for i in nearest]
         print(f"| t | bed [mm] | {name} share by band, bottom to top ({a.bands} bands) |")
         print("|---|---|---|")
         whole_own = whole_total = 0.0

@@ -235,31 +235,46 @@ def series_columns(run_dir, f, groups):
     return cols, f.filename
 
 
-def cmd_mixing(a):
-    if len(a.run_dirs) > 1:
-        return cmd_mixing_compare(a)
-    a.run_dir = a.run_dirs[0]
-    f, path = open_run(a.run_dir, a.file)
+def read_segregation(run_dir, file):
+    """A run's segregation series: (path, groups, columns, source, species names)."""
+    f, path = open_run(run_dir, file)
     with f:
         groups = segregation_groups(f)
         if not groups:
             raise Failure(f"{path}: no mixing index in /series (add a `segregation` component to the scene)")
-        cols, source = series_columns(a.run_dir, f, groups)
-        t = cols["time"]
+        cols, source = series_columns(run_dir, f, groups)
         species = [text(s) for s in f["species/names"][()]] if "species" in f else []
+    return path, groups, cols, source, species
+
+
+def height_key(gname, species):
+    """The column of one species' mean height in the analysis gname's series."""
+    return f"{gname}.mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", species)
+
+
+def mixing_axis(ax):
+    ax.set_ylabel("Lacey mixing index")
+    ax.set_ylim(-0.05, 1.1)
+    ax.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
+
+
+def cmd_mixing(a):
+    if len(a.run_dirs) > 1:
+        return cmd_mixing_compare(a)
+    a.run_dir = a.run_dirs[0]
+    _, groups, cols, source, species = read_segregation(a.run_dir, a.file)
+    t = cols["time"]
     print(f"render.py: mixing: {len(t)} samples from {source}", file=sys.stderr)
     out = pictures_dir(a.run_dir, a.out)
     for gname in groups:
         fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), dpi=a.dpi, sharex=True)
         m = cols[f"{gname}.mixing_index"]
         top.plot(t, m, color="k")
-        top.set_ylabel("Lacey mixing index")
-        top.set_ylim(-0.05, 1.1)
-        top.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
+        mixing_axis(top)
         top.set_title(f"{os.path.basename(os.path.abspath(a.run_dir))}: segregation ({gname})")
         colours = species_colours(species)
         for k, s in enumerate(species):
-            key = f"{gname}.mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", s)
+            key = height_key(gname, s)
             if key in cols:
                 bottom.plot(t, cols[key], color=colours[k], label=s)
         bottom.set_ylabel("mean height / bed height")
@@ -286,13 +301,7 @@ def cmd_mixing_compare(a):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), dpi=a.dpi, sharex=True)
     pair = None
     for k, run_dir in enumerate(a.run_dirs):
-        f, path = open_run(run_dir, a.file)
-        with f:
-            groups = segregation_groups(f)
-            if not groups:
-                raise Failure(f"{path}: no mixing index in /series (add a `segregation` component to the scene)")
-            cols, source = series_columns(run_dir, f, groups)
-            species = [text(s) for s in f["species/names"][()]] if "species" in f else []
+        path, groups, cols, source, species = read_segregation(run_dir, a.file)
         gname = a.group or ("segregation" if "segregation" in groups else groups[0])
         if gname not in groups:
             raise Failure(f"{path}: no segregation analysis '{gname}' in /series (it has {', '.join(groups)})")
@@ -301,18 +310,15 @@ def cmd_mixing_compare(a):
         colour = PALETTE[(k + 3) % len(PALETTE)] if k else "k"
         t = cols["time"]
         top.plot(t, cols[f"{gname}.mixing_index"], color=colour, label=label, linewidth=1.5)
-        keys = [f"{gname}.mean_height_" + re.sub(r"[^A-Za-z0-9_]", "_", s) for s in species]
-        keys = [key for key in keys if key in cols]
-        if len(keys) < 2:
-            raise Failure(f"{path}: {gname} has fewer than two species' mean heights")
+        keys = [height_key(gname, s) for s in species[:2]]
+        if len(keys) < 2 or not all(key in cols for key in keys):
+            raise Failure(f"{path}: {gname} lacks the mean height of its first two species ({', '.join(species[:2])})")
         if pair is None:
             pair = species[:2]
         elif species[:2] != pair:
             raise Failure(f"{path}: its first two species are {species[:2]}, the first run's are {pair}")
         bottom.plot(t, cols[keys[0]] - cols[keys[1]], color=colour, label=label, linewidth=1.5)
-    top.set_ylabel("Lacey mixing index")
-    top.set_ylim(-0.05, 1.1)
-    top.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
+    mixing_axis(top)
     top.legend(loc="best", fontsize=8)
     top.set_title("segregation: " + ", ".join(os.path.basename(os.path.abspath(r)) for r in a.run_dirs))
     bottom.axhline(0.0, color="#999999", linewidth=0.8, linestyle=":")
