@@ -15,14 +15,9 @@ import tempfile
 
 import h5py
 
+from checks import check, finish
+
 tool = sys.argv[1]
-failures = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAILED: ") + what)
-    if not cond:
-        failures.append(what)
 
 
 f, A = 50.0, 0.5e-3
@@ -81,6 +76,4 @@ with tempfile.TemporaryDirectory() as tmp:
     p = subprocess.run([sys.executable, tool, porous, "--from", "0"], capture_output=True, text=True)
     check(p.returncode == 0 and "not estimated: the floor is porous" in p.stdout, "a porous floor: no flux estimate")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+finish()

@@ -7,14 +7,9 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, finish
+
 exe, tool = sys.argv[1], sys.argv[2]
-failures = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAILED: ") + what)
-    if not cond:
-        failures.append(what)
 
 
 SCENE = """simulation: {{time_step: 1e-5, end_time: 1e-3, output: {out}}}
@@ -48,6 +43,4 @@ with tempfile.TemporaryDirectory() as tmp:
     p = subprocess.run([sys.executable, tool, os.path.join(tmp, "nothing")], capture_output=True, text=True)
     check(p.returncode != 0 and "no " in p.stderr and "particles.h5" in p.stderr, "a folder without a run: clear error")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+finish()

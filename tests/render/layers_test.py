@@ -7,14 +7,9 @@ import subprocess
 import sys
 import tempfile
 
+from checks import check, finish
+
 exe, tool = sys.argv[1], sys.argv[2]
-failures = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAILED: ") + what)
-    if not cond:
-        failures.append(what)
 
 
 def particle(species, z_mm):
@@ -62,6 +57,4 @@ with tempfile.TemporaryDirectory() as tmp:
     p = layers(os.path.join(tmp, "nothing"))
     check(p.returncode != 0 and "no " in p.stderr and "particles.h5" in p.stderr, "a folder without a run: clear error")
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
+finish()

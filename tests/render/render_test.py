@@ -13,14 +13,9 @@ import h5py
 import matplotlib.image as mpimg
 import numpy as np
 
+from checks import check, finish
+
 exe, render = sys.argv[1], sys.argv[2]
-failures = []
-
-
-def check(cond, what):
-    print(("ok: " if cond else "FAILED: ") + what)
-    if not cond:
-        failures.append(what)
 
 
 def run(cmd, **kw):
@@ -153,5 +148,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(p.returncode == 1 and p.stderr.startswith("render.py: error: ") and p.stderr.count("\n") == 1,
           "a missing run folder: one error line: " + p.stderr.strip())
 
-print(f"{len(failures)} failed" if failures else "all passed")
-sys.exit(1 if failures else 0)
+finish()
