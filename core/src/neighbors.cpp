@@ -173,69 +173,115 @@ void group_by_cell(const std::vector<std::uint32_t>& cell, std::int64_t ncell, s
 // Min, max and the maxima are exact in any order, and the mean is summed
 // in chunks of a fixed size, so the decision is the same at every thread
 // count.
+namespace {
+// The rebuild check's passes over a range of particles, on plain arrays of
+// 3n doubles (dx_i = x_i - x0_i). Free functions with restrict pointers:
+// inside the check's lambdas GCC 12 vectorised them with gathers of the
+// three coordinates, slower than the scalar loop on AMD EPYC.
+struct Extent {
+  double excess = -INFINITY;  // the largest |dx_i|^2 - h_i^2: > 0 where a particle used up its skin
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};  // slow dx_i
+  double slow = 0;                                                                           // their count
+};
+// Maxima, minima and a count of ones: exact in any order, so `omp simd` may
+// reorder them.
+Extent displacement_extent(const double* __restrict x, const double* __restrict x0, const double* __restrict h,
+                           double h0, std::size_t lo, std::size_t hi) {
+  double m = -INFINITY, l0 = INFINITY, l1 = INFINITY, l2 = INFINITY, u0 = -INFINITY, u1 = -INFINITY, u2 = -INFINITY;
+  double count = 0;
+#pragma omp simd reduction(max : m, u0, u1, u2) reduction(min : l0, l1, l2) reduction(+ : count)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double d0 = x[3 * i] - x0[3 * i], d1 = x[3 * i + 1] - x0[3 * i + 1], d2 = x[3 * i + 2] - x0[3 * i + 2];
+    m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+    const bool slow = h[i] <= h0;
+    l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
+    l2 = std::min(l2, slow ? d2 : INFINITY);
+    u0 = std::max(u0, slow ? d0 : -INFINITY), u1 = std::max(u1, slow ? d1 : -INFINITY),
+    u2 = std::max(u2, slow ? d2 : -INFINITY);
+    count += slow ? 1.0 : 0.0;
+  }
+  return {m, {l0, l1, l2}, {u0, u1, u2}, count};
+}
+// The largest |dx_i - c|^2 - h_i^2.
+double excess_around(const double* __restrict x, const double* __restrict x0, const double* __restrict h,
+                     const double c[3], std::size_t lo, std::size_t hi) {
+  const double c0 = c[0], c1 = c[1], c2 = c[2];
+  double m = -INFINITY;
+#pragma omp simd reduction(max : m)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double d0 = x[3 * i] - x0[3 * i] - c0, d1 = x[3 * i + 1] - x0[3 * i + 1] - c1,
+                 d2 = x[3 * i + 2] - x0[3 * i + 2] - c2;
+    m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+  }
+  return m;
+}
+// The sum of the slow dx_i, in order (not reordered: it is not exact).
+std::array<double, 3> slow_displacement_sum(const double* x, const double* x0, const double* h, double h0,
+                                            std::size_t lo, std::size_t hi) {
+  double s0 = 0, s1 = 0, s2 = 0;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const bool slow = h[i] <= h0;
+    s0 += slow ? x[3 * i] - x0[3 * i] : 0, s1 += slow ? x[3 * i + 1] - x0[3 * i + 1] : 0,
+        s2 += slow ? x[3 * i + 2] - x0[3 * i + 2] : 0;
+  }
+  return {s0, s1, s2};
+}
+}  // namespace
+
 bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   const std::size_t n = p.size();
   if (x_at_build_.size() != n || half_skin_.size() != n || builds_ == 0) return true;
   if (n == 0) return false;
-  const Vec3* x = p.position();
-  const Vec3* x0 = x_at_build_.data();
+  const auto* x = reinterpret_cast<const double*>(p.position());  // (Vec3 is three packed doubles)
+  const auto* x0 = reinterpret_cast<const double*>(x_at_build_.data());
   const double* h = half_skin_.data();
   const double h0 = 0.5 * skin_;
   const int threads = blocks_wanted_;
+  // Chunks of a fixed size, so that the one inexact sum (pass 3) is the
+  // same at every thread count.
   constexpr std::size_t kChunk = 4096;
   const std::size_t nc = (n + kChunk - 1) / kChunk;
-  struct Part {
-    double excess = -INFINITY;  // the largest |dx_i|^2 - h_i^2: > 0 where a particle used up its skin
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};  // slow dx_i
-    double sum[3] = {0, 0, 0};                                                                 // of the slow dx_i
-    double slow = 0;
+  auto chunk = [&](int b) {
+    const std::size_t lo = static_cast<std::size_t>(b) * kChunk;
+    return std::pair{lo, std::min(n, lo + kChunk)};
   };
-  std::vector<Part> part(nc);
+  // Pass 1: the largest excess over the half-skins, and the box around the
+  // slow particles' dx_i.
+  std::vector<Extent> part(nc);
   parallel_blocks(static_cast<int>(nc), nc > 1 ? threads : 1, [&](int b) {
-    const std::size_t lo = static_cast<std::size_t>(b) * kChunk, hi = std::min(n, lo + kChunk);
-    Part q;
-    double m = q.excess, l0 = q.lo[0], l1 = q.lo[1], l2 = q.lo[2], h0x = q.hi[0], h1 = q.hi[1], h2 = q.hi[2];
-    double s0 = 0, s1 = 0, s2 = 0, count = 0;
-    for (std::size_t i = lo; i < hi; ++i) {  // no branch: vectorises
-      const double d0 = x[i][0] - x0[i][0], d1 = x[i][1] - x0[i][1], d2 = x[i][2] - x0[i][2];
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
-      const bool slow = h[i] <= h0;
-      l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
-      l2 = std::min(l2, slow ? d2 : INFINITY);
-      h0x = std::max(h0x, slow ? d0 : -INFINITY), h1 = std::max(h1, slow ? d1 : -INFINITY),
-      h2 = std::max(h2, slow ? d2 : -INFINITY);
-      s0 += slow ? d0 : 0, s1 += slow ? d1 : 0, s2 += slow ? d2 : 0, count += slow ? 1 : 0;
-    }
-    part[static_cast<std::size_t>(b)] = {m, {l0, l1, l2}, {h0x, h1, h2}, {s0, s1, s2}, count};
+    const auto [lo, hi] = chunk(b);
+    part[static_cast<std::size_t>(b)] = displacement_extent(x, x0, h, h0, lo, hi);
   });
-  Part all;
-  for (const Part& q : part) {
+  Extent all;
+  for (const Extent& q : part) {
     all.excess = std::max(all.excess, q.excess);
-    for (int d = 0; d < 3; ++d) {
-      all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
-      all.sum[d] += q.sum[d];
-    }
+    for (int d = 0; d < 3; ++d) all.lo[d] = std::min(all.lo[d], q.lo[d]), all.hi[d] = std::max(all.hi[d], q.hi[d]);
     all.slow += q.slow;
   }
   if (!(all.excess > 0)) return false;  // every particle within its half-skin of where it was built
-  const double c0 = 0.5 * (all.lo[0] + all.hi[0]), c1 = 0.5 * (all.lo[1] + all.hi[1]),
-               c2 = 0.5 * (all.lo[2] + all.hi[2]);
+  const double c[3] = {0.5 * (all.lo[0] + all.hi[0]), 0.5 * (all.lo[1] + all.hi[1]), 0.5 * (all.lo[2] + all.hi[2])};
   // A slow particle flew off to infinity: rebuild. No slow particle at all
   // (a granular gas): check those out of their skins around zero.
-  if (!std::isfinite(c0 + c1 + c2)) return all.slow > 0 || unlisted_contact(p, Vec3::Zero());
+  if (!std::isfinite(c[0] + c[1] + c[2])) return all.slow > 0 || unlisted_contact(p, Vec3::Zero());
+  // Pass 2: every particle within its half-skin of u = the box's centre?
   const int nb = n >= 4096 ? threads : 1;
   std::vector<double> far(static_cast<std::size_t>(nb), 0);
   parallel_blocks(nb, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, nb, b);
-    double m = -INFINITY;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double d0 = x[i][0] - x0[i][0] - c0, d1 = x[i][1] - x0[i][1] - c1, d2 = x[i][2] - x0[i][2] - c2;
-      m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
-    }
-    far[static_cast<std::size_t>(b)] = m;
+    far[static_cast<std::size_t>(b)] = excess_around(x, x0, h, c, lo, hi);
   });
   if (!(*std::max_element(far.begin(), far.end()) > 0)) return false;
-  const Vec3 mean = Vec3(all.sum[0], all.sum[1], all.sum[2]) / all.slow;
+  // Pass 3: the slow particles' mean displacement, summed in order within
+  // each chunk, then chunk by chunk.
+  std::vector<std::array<double, 3>> sums(nc);
+  parallel_blocks(static_cast<int>(nc), nc > 1 ? threads : 1, [&](int b) {
+    const auto [lo, hi] = chunk(b);
+    sums[static_cast<std::size_t>(b)] = slow_displacement_sum(x, x0, h, h0, lo, hi);
+  });
+  double sum[3] = {0, 0, 0};
+  for (const auto& q : sums)
+    for (std::size_t d = 0; d < 3; ++d) sum[d] += q[d];
+  const Vec3 mean = Vec3(sum[0], sum[1], sum[2]) / all.slow;
   return unlisted_contact(p, mean);
 }
 
