@@ -1,9 +1,10 @@
 // The gas-particle coupling loop shared by every drag closure and gas solver
 // (the contract and its equations are in granflow/gas.hpp; SPEC §4).
 //
-// Sums over particles run in particle order on one thread: the spread is a
-// scatter to a few thousand cells, cheap next to the particle step, and a
-// fixed order keeps runs identical run to run.
+// Sums over particles onto the grid run in fixed chunks of particles, each
+// into its own band of cells, then chunk by chunk (spread_to_cells): the same
+// sums at any thread count, and each thread reads back only the particles it
+// wrote (on this machine a line the other core wrote costs 0.1-0.4 us).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -38,6 +39,47 @@ inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
   i0 = static_cast<int>(std::floor(c));
   i1 = i0 + 1;
   f = c - i0;
+}
+
+// Spreads per-particle values onto the cells their weights reach. For each
+// particle i and weight k, add(i, k, sums) adds to `sums`, the K values of
+// cell weights[i].cell[k]; finish(cell, sums) then receives each cell's K
+// totals, once for each chunk of particles whose weights reach it, chunk by
+// chunk in particle order. A chunk (kChunk particles, a size fixed apart
+// from the thread count) sums in particle order into a band of cells: the
+// particles are sorted by cell, so a chunk's band is a slab of the grid. The
+// chunks are handed to the threads in contiguous runs, as parallel_ranges
+// hands out particles, so that a thread reads what it wrote.
+template <std::size_t K, class Add, class Finish>
+void spread_to_cells(const CellWeights* weights, std::size_t n, int threads, Add add, Finish finish) {
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  struct Band {
+    std::uint32_t first = 0, count = 0;  // cells [first, first + count)
+    std::vector<double> sums;            // K per cell
+  };
+  std::vector<Band> bands(chunks);
+  const int teams = chunks > 1 && n >= 1024 ? std::min(threads, static_cast<int>(chunks)) : 1;
+  parallel_blocks(teams, teams, [&](int t) {
+    const auto [c0, c1] = block_range(chunks, teams, t);
+    for (std::size_t c = c0; c < c1; ++c) {
+      const std::size_t lo = c * kChunk, hi = std::min(n, lo + kChunk);
+      std::uint32_t first = UINT32_MAX, last = 0;
+      for (std::size_t i = lo; i < hi; ++i)
+        for (int k = 0; k < weights[i].n; ++k)
+          first = std::min(first, weights[i].cell[k]), last = std::max(last, weights[i].cell[k]);
+      Band& band = bands[c];
+      if (first > last) continue;  // (no weights at all)
+      band.first = first;
+      band.count = last - first + 1;
+      band.sums.assign(std::size_t{band.count} * K, 0.0);
+      double* sums = band.sums.data() - std::size_t{first} * K;  // indexed by cell
+      for (std::size_t i = lo; i < hi; ++i)
+        for (int k = 0; k < weights[i].n; ++k) add(i, k, sums + std::size_t{weights[i].cell[k]} * K);
+    }
+  });
+  for (const Band& band : bands)
+    for (std::uint32_t q = 0; q < band.count; ++q) finish(band.first + q, band.sums.data() + std::size_t{q} * K);
 }
 
 template <std::size_t C>
@@ -198,11 +240,10 @@ void couple_particles_to_gas(State& st, int threads) {
   std::vector<double> open_volume(cells, 0.0);
   std::fill_n(eps, cells, 0.0);  // (solid volume first)
   for (std::size_t c = 0; c < cells; ++c) open_volume[gc.merge[c]] += alpha[c] * spec.cell_volume();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double vol = 4.0 / 3.0 * kPi * r[i] * r[i] * r[i];
-    const CellWeights& w = gc.weights[i];
-    for (int k = 0; k < w.n; ++k) eps[w.cell[k]] += w.w[k] * vol;
-  }
+  spread_to_cells<1>(
+      gc.weights.data(), n, threads,
+      [&](std::size_t i, int k, double* sum) { *sum += gc.weights[i].w[k] * (4.0 / 3.0 * kPi * r[i] * r[i] * r[i]); },
+      [&](std::uint32_t c, const double* sum) { eps[c] += *sum; });
   for (std::size_t c = 0; c < cells; ++c)
     if (gc.merge[c] == c)
       eps[c] = open_volume[c] > 0 ? std::clamp(1.0 - eps[c] / open_volume[c], gc.min_voidage, 1.0) : 1.0;
@@ -213,7 +254,8 @@ void couple_particles_to_gas(State& st, int threads) {
   const double* u = g.data(id.velocity);
   const double* rho = g.data(id.density);
   const double mu = gc.viscosity;
-  gc.beta.assign(n, 0.0);
+  gc.beta.resize(n);
+  if (!gc.closure) std::fill(gc.beta.begin(), gc.beta.end(), 0.0);
   if (gc.closure) {
     gc.inputs.resize(n);
     gc.corrections.resize(n);
@@ -231,16 +273,16 @@ void couple_particles_to_gas(State& st, int threads) {
         gc.inputs[i] = DragInput{ec, d * rg * ec * slip / mu, d, mu};
       }
       gc.closure->coefficients(gc.inputs.data() + lo, gc.corrections.data() + lo, hi - lo);
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double F = gc.corrections[i];
+        if (!std::isfinite(F) || F < 0)  // (the first such particle of the range; the first range's is reported)
+          throw RunError("drag closure '" + gc.closure_instance + "' gave F = " + std::to_string(F) + " at voidage " +
+                         std::to_string(gc.inputs[i].voidage) + ", Re " + std::to_string(gc.inputs[i].reynolds) +
+                         " (particle id " + std::to_string(st.particles.id()[i]) +
+                         "); a closure must be finite and non-negative");
+        gc.beta[i] = 3 * kPi * mu * (2 * r[i]) * F;
+      }
     });
-    for (std::size_t i = 0; i < n; ++i) {
-      const double F = gc.corrections[i];
-      if (!std::isfinite(F) || F < 0)
-        throw RunError("drag closure '" + gc.closure_instance + "' gave F = " + std::to_string(F) + " at voidage " +
-                       std::to_string(gc.inputs[i].voidage) + ", Re " + std::to_string(gc.inputs[i].reynolds) +
-                       " (particle id " + std::to_string(st.particles.id()[i]) +
-                       "); a closure must be finite and non-negative");
-      gc.beta[i] = 3 * kPi * mu * (2 * r[i]) * F;
-    }
   }
 
   // Implicit coefficient and source of the gas momentum equation.
@@ -248,17 +290,16 @@ void couple_particles_to_gas(State& st, int threads) {
   double* M = g.data(id.momentum_source);
   std::fill_n(B, cells, 0.0);
   std::fill_n(M, 3 * cells, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const CellWeights& w = gc.weights[i];
-    for (int k = 0; k < w.n; ++k) {
-      const double b = w.w[k] * gc.beta[i];
-      const std::size_t c = w.cell[k];
-      B[c] += b;
-      M[3 * c] += b * v[i].x();
-      M[3 * c + 1] += b * v[i].y();
-      M[3 * c + 2] += b * v[i].z();
-    }
-  }
+  spread_to_cells<4>(
+      gc.weights.data(), n, threads,
+      [&](std::size_t i, int k, double* sum) {
+        const double b = gc.weights[i].w[k] * gc.beta[i];
+        sum[0] += b, sum[1] += b * v[i].x(), sum[2] += b * v[i].y(), sum[3] += b * v[i].z();
+      },
+      [&](std::uint32_t c, const double* sum) {
+        B[c] += sum[0], M[3 * std::size_t{c}] += sum[1], M[3 * std::size_t{c} + 1] += sum[2],
+            M[3 * std::size_t{c} + 2] += sum[3];
+      });
 }
 
 void apply_gas_forces(State& st, int threads) {
@@ -287,12 +328,14 @@ void apply_gas_forces(State& st, int threads) {
       gc.force[i] = gc.drag[i] - vol * Vec3(gp[0], gp[1], gp[2]);
     }
   });
-  for (std::size_t i = 0; i < n; ++i) {  // (in particle order: the same sums for any thread count)
-    const CellWeights& w = gc.weights[i];
-    for (int k = 0; k < w.n; ++k)
-      for (int c = 0; c < 3; ++c)
-        drag[3 * static_cast<std::size_t>(w.cell[k]) + static_cast<std::size_t>(c)] += w.w[k] * gc.drag[i][c];
-  }
+  spread_to_cells<3>(
+      gc.weights.data(), n, threads,
+      [&](std::size_t i, int k, double* sum) {
+        for (int c = 0; c < 3; ++c) sum[c] += gc.weights[i].w[k] * gc.drag[i][c];
+      },
+      [&](std::uint32_t c, const double* sum) {
+        for (std::size_t d = 0; d < 3; ++d) drag[3 * std::size_t{c} + d] += sum[d];
+      });
 }
 
 }  // namespace granflow

@@ -359,6 +359,57 @@ TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
   EXPECT_NEAR(zi, x.z(), 1e-15);
 }
 
+// The sums onto the grid run in chunks of particles of a fixed size
+// (granflow/gas.hpp): with more particles than a few chunks, one thread and
+// two give the same doubles, and both agree with the plain sum in particle
+// order to round-off.
+TEST(GasCoupling, SumsOntoTheGridAreTheSameForAnyThreadCount) {
+  const std::string yaml =
+      "simulation: {time_step: 2e-6 s, end_time: 1 s}\n"
+      "species: {glass: {density: 2525 kg/m^3}, bronze: {density: 8900 kg/m^3}}\n"
+      "components:\n"
+      "  box: {type: vibrating_box, hi: [8 mm, 0.65 mm, 16 mm], frequency: 55 Hz, gamma: 11, phase: 0.7}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [8 mm, 0.65 mm, 17 mm], cells: [24, 1, 54]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  bed: {type: random_mixed, region_min: [0, 0, 0.6 mm], region_max: [8 mm, 0.65 mm, 14 mm], groups: "
+      "[{species: glass, count: 9000, radius: 55 um}, {species: bronze, count: 3000, radius: 55 um}]}\n"
+      "  integrator: {type: symplectic_euler}\n";
+  auto b = gftest::build(yaml);
+  b->sim->setup_only();
+  auto& st = b->sim->state();
+  auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  const std::size_t cells = g.spec().cell_count(), n = st.particles.size();
+  ASSERT_GT(n, 2 * 4096u);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  for (std::size_t c = 0; c < 3 * cells; ++c) g.data(id.velocity)[c] = U(rng);
+  auto* v = st.particles.velocity();
+  for (std::size_t i = 0; i < n; ++i) v[i] = Vec3(U(rng), U(rng), U(rng));
+  auto sums = [&](int threads) {
+    granflow::couple_particles_to_gas(st, threads);
+    granflow::apply_gas_forces(st, threads);
+    std::vector<double> all;
+    for (int f : {id.voidage, id.drag_coefficient, id.momentum_source, id.drag}) {
+      const std::size_t width = f == id.voidage || f == id.drag_coefficient ? 1 : 3;
+      all.insert(all.end(), g.data(f), g.data(f) + width * cells);
+    }
+    return all;
+  };
+  const std::vector<double> one = sums(1), two = sums(2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(one[k], two[k]) << "value " << k;
+  // The plain sums in particle order (the drag coefficient: sum_i w_ik beta_i).
+  std::vector<double> B(cells, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < st.gas.weights[i].n; ++k)
+      B[st.gas.weights[i].cell[k]] += st.gas.weights[i].w[k] * st.gas.beta[i];
+  double largest = 0;
+  for (std::size_t c = 0; c < cells; ++c) largest = std::max(largest, B[c]);
+  ASSERT_GT(largest, 0);
+  for (std::size_t c = 0; c < cells; ++c) EXPECT_NEAR(g.data(id.drag_coefficient)[c], B[c], 1e-13 * largest) << c;
+}
+
 // A gas run restarted from a checkpoint ends bit for bit like one straight through.
 TEST(GasSolver, RestartFromACheckpointIsBitIdentical) {
   const std::string yaml =

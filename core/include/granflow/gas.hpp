@@ -164,8 +164,9 @@ void update_open_fraction(State& state);
 // The two halves of the coupling (steps 1 and 3 above); the core calls them
 // around the gas_step stage when a gas component is due.
 // The per-particle parts run on `threads` threads (granflow/parallel.hpp);
-// the sums onto the grid run in particle order on one, so a run gives the
-// same numbers for any thread count.
+// the sums onto the grid in chunks of particles of a fixed size, each in
+// particle order, then chunk by chunk, so a run gives the same numbers for
+// any thread count.
 void couple_particles_to_gas(State& state, int threads = 1);
 void apply_gas_forces(State& state, int threads = 1);
 
