@@ -300,32 +300,56 @@ TEST(GasSolver, TwoDAndThreeDAgreeOnAProblemUniformInY) {
   EXPECT_NEAR(diag(*b2, "gas.floor_pressure"), diag(*b3, "gas.floor_pressure"), 1e-6);
 }
 
-// The coupling's exchange identity (granflow/gas.hpp): the drag on the
-// particles equals sum_c (B_c u_c - M_c), for any gas velocity field, and the
-// voidage adds up to the particles' volume.
-TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
+namespace {
+// A bed of 55 um glass and bronze in a shaken box with gas (the grid from
+// 1 mm below the floor to gas_top), set up, then given random gas and particle
+// velocities: the coupling's identities must hold for any of them.
+std::unique_ptr<gftest::Built> coupling_bed(const std::string& width, const std::string& height,
+                                            const std::string& gas_top, const std::string& bed_top, int cells_x,
+                                            int cells_z, int glass, int bronze, std::uint64_t seed) {
   const std::string yaml =
       "simulation: {time_step: 2e-6 s, end_time: 1 s}\n"
       "species: {glass: {density: 2525 kg/m^3}, bronze: {density: 8900 kg/m^3}}\n"
       "components:\n"
-      "  box: {type: vibrating_box, hi: [2 mm, 0.65 mm, 4 mm], frequency: 55 Hz, gamma: 11, phase: 0.7}\n"
-      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [2 mm, 0.65 mm, 5 mm], cells: [6, 1, 18]}\n"
+      "  box: {type: vibrating_box, hi: [" +
+      width + ", 0.65 mm, " + height +
+      "], frequency: 55 Hz, gamma: 11, phase: 0.7}\n"
+      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [" +
+      width + ", 0.65 mm, " + gas_top + "], cells: [" + std::to_string(cells_x) + ", 1, " + std::to_string(cells_z) +
+      "]}\n"
       "  drag: {type: ergun_wen_yu}\n"
-      "  bed: {type: random_mixed, region_min: [0, 0, 0.6 mm], region_max: [2 mm, 0.65 mm, 3 mm], groups: "
-      "[{species: glass, count: 300, radius: 55 um}, {species: bronze, count: 100, radius: 55 um}]}\n"
+      "  bed: {type: random_mixed, region_min: [0, 0, 0.6 mm], region_max: [" +
+      width + ", 0.65 mm, " + bed_top +
+      "], groups: "
+      "[{species: glass, count: " +
+      std::to_string(glass) + ", radius: 55 um}, {species: bronze, count: " + std::to_string(bronze) +
+      ", radius: 55 um}]}\n"
       "  integrator: {type: symplectic_euler}\n";
   auto b = gftest::build(yaml);
   b->sim->setup_only();
   auto& st = b->sim->state();
   auto& g = *st.grid;
   const auto id = granflow::find_gas_fields(g);
-  const auto& spec = g.spec();
-  std::mt19937_64 rng(7);
+  const std::size_t cells = g.spec().cell_count();
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-0.5, 0.5);
-  for (std::size_t c = 0; c < 3 * spec.cell_count(); ++c) g.data(id.velocity)[c] = U(rng);
-  for (std::size_t c = 0; c < 3 * spec.cell_count(); ++c) g.data(id.pressure_gradient)[c] = 0;
+  for (std::size_t c = 0; c < 3 * cells; ++c) g.data(id.velocity)[c] = U(rng);
+  for (std::size_t c = 0; c < 3 * cells; ++c) g.data(id.pressure_gradient)[c] = 0;
   auto* v = st.particles.velocity();
   for (std::size_t i = 0; i < st.particles.size(); ++i) v[i] = Vec3(U(rng), U(rng), U(rng));
+  return b;
+}
+}  // namespace
+
+// The coupling's exchange identity (granflow/gas.hpp): the drag on the
+// particles equals sum_c (B_c u_c - M_c), for any gas velocity field, and the
+// voidage adds up to the particles' volume.
+TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
+  auto b = coupling_bed("2 mm", "4 mm", "5 mm", "3 mm", 6, 18, 300, 100, 7);
+  auto& st = b->sim->state();
+  auto& g = *st.grid;
+  const auto id = granflow::find_gas_fields(g);
+  const auto& spec = g.spec();
   granflow::couple_particles_to_gas(st);
   granflow::apply_gas_forces(st);
   Vec3 on_particles = Vec3::Zero(), on_gas = Vec3::Zero();
@@ -364,28 +388,12 @@ TEST(GasCoupling, DragOnParticlesAndOnGasAreTheSameNumbers) {
 // two give the same doubles, and both agree with the plain sum in particle
 // order to round-off.
 TEST(GasCoupling, SumsOntoTheGridAreTheSameForAnyThreadCount) {
-  const std::string yaml =
-      "simulation: {time_step: 2e-6 s, end_time: 1 s}\n"
-      "species: {glass: {density: 2525 kg/m^3}, bronze: {density: 8900 kg/m^3}}\n"
-      "components:\n"
-      "  box: {type: vibrating_box, hi: [8 mm, 0.65 mm, 16 mm], frequency: 55 Hz, gamma: 11, phase: 0.7}\n"
-      "  gas: {type: compressible_gas, lo: [0, 0, -1 mm], hi: [8 mm, 0.65 mm, 17 mm], cells: [24, 1, 54]}\n"
-      "  drag: {type: ergun_wen_yu}\n"
-      "  bed: {type: random_mixed, region_min: [0, 0, 0.6 mm], region_max: [8 mm, 0.65 mm, 14 mm], groups: "
-      "[{species: glass, count: 9000, radius: 55 um}, {species: bronze, count: 3000, radius: 55 um}]}\n"
-      "  integrator: {type: symplectic_euler}\n";
-  auto b = gftest::build(yaml);
-  b->sim->setup_only();
+  auto b = coupling_bed("8 mm", "16 mm", "17 mm", "14 mm", 24, 54, 9000, 3000, 11);
   auto& st = b->sim->state();
   auto& g = *st.grid;
   const auto id = granflow::find_gas_fields(g);
   const std::size_t cells = g.spec().cell_count(), n = st.particles.size();
   ASSERT_GT(n, 2 * 4096u);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> U(-0.5, 0.5);
-  for (std::size_t c = 0; c < 3 * cells; ++c) g.data(id.velocity)[c] = U(rng);
-  auto* v = st.particles.velocity();
-  for (std::size_t i = 0; i < n; ++i) v[i] = Vec3(U(rng), U(rng), U(rng));
   auto sums = [&](int threads) {
     granflow::couple_particles_to_gas(st, threads);
     granflow::apply_gas_forces(st, threads);

@@ -199,6 +199,18 @@ struct State {
   std::vector<double> spare_wall_history_;  // reorder's scratch when there are no contact bits (kept: no allocation)
 };
 
+// The same arrays as plain doubles (three per particle for the vectors), for
+// an integrator's particle loop to take by value: GCC 12 vectorises an `omp
+// simd` loop over such a struct's pointers, not over Vec3s (each access split
+// into a 2-wide and a scalar one) nor through a lambda's captures (which a
+// store might alias, so they are reloaded per particle).
+struct IntegrationArrays {
+  double *x, *v, *w;
+  const double *f, *t, *acc, *fg;  // acc: three per species; fg: null without gas
+  const double *m, *mg, *I;
+  const std::int32_t* s;
+};
+
 // The arrays an integrator pass reads and writes, fetched once per call:
 // acceleration of particle i is
 //     f[i] / m[i] + fg[i] / mg[i] + acc[s[i]]
@@ -219,6 +231,12 @@ struct IntegrationView {
         acc(st.species_acceleration.data()),
         fg(st.gas.force.size() == st.particles.size() && n > 0 ? st.gas.force.data() : nullptr),
         mg(st.particles.mass_gas()) {}
+  IntegrationArrays arrays() const {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as packed doubles");
+    auto out = [](Vec3* p) { return reinterpret_cast<double*>(p); };
+    auto in = [](const Vec3* p) { return reinterpret_cast<const double*>(p); };
+    return {out(x), out(v), out(w), in(f), in(t), in(acc), in(fg), m, mg, I, s};
+  }
   Vec3 acceleration(std::size_t i) const {
     Vec3 a = f[i] / m[i] + acc[s[i]];
     if (fg) a += fg[i] / mg[i];

@@ -27,54 +27,43 @@ class VelocityVerlet final : public Component {
     // One pass: the drift joins the first half kick; the second half kick
     // does not touch the positions at all. A scene without gas reads no gas
     // force at all.
-    const bool drift = stage == Stage::initial_integrate, gas = p.fg != nullptr;
+    const bool drift = stage == Stage::initial_integrate;
+    const IntegrationArrays a = p.arrays();
     parallel_ranges(p.n, ctx.settings.threads, [&](std::size_t lo, std::size_t hi) {
-      if (drift && gas)
-        half_kick<true, true>(p, dt, lo, hi);
+      if (drift && a.fg)
+        half_kick<true, true>(a, dt, lo, hi);
       else if (drift)
-        half_kick<true, false>(p, dt, lo, hi);
-      else if (gas)
-        half_kick<false, true>(p, dt, lo, hi);
+        half_kick<true, false>(a, dt, lo, hi);
+      else if (a.fg)
+        half_kick<false, true>(a, dt, lo, hi);
       else
-        half_kick<false, false>(p, dt, lo, hi);
+        half_kick<false, false>(a, dt, lo, hi);
     });
   }
 
  private:
-  // Plain doubles through restrict pointers held in locals, and `omp simd`:
-  // the loop vectorises across particles (Eigen's 3-vectors would split each
-  // access into a 2-wide and a scalar one, and a store through the view
-  // could alias it). The three components are written out and the species'
-  // acceleration is read by index, not through a pointer: a loop over the
-  // components, or the pointer, keeps GCC 12 at -O2 from vectorising.
+  // On plain doubles, taken by value (IntegrationArrays says why): the loop
+  // vectorises across particles. The three components are written out and
+  // the species' acceleration is read by index, not through a pointer: a
+  // loop over the components, or the pointer, keeps GCC 12 at -O2 from
+  // vectorising.
   template <bool kDrift, bool kGas>
-  static void half_kick(const IntegrationView& p, double dt, std::size_t lo, std::size_t hi) {
-    double* __restrict x = reinterpret_cast<double*>(p.x);
-    double* __restrict v = reinterpret_cast<double*>(p.v);
-    double* __restrict w = reinterpret_cast<double*>(p.w);
-    const double* __restrict f = reinterpret_cast<const double*>(p.f);
-    const double* __restrict t = reinterpret_cast<const double*>(p.t);
-    const double* __restrict acc = reinterpret_cast<const double*>(p.acc);
-    const double* __restrict fg = reinterpret_cast<const double*>(p.fg);
-    const double* __restrict m = p.m;
-    const double* __restrict mg = p.mg;
-    const double* __restrict I = p.I;
-    const std::int32_t* __restrict s = p.s;
+  static void half_kick(const IntegrationArrays a, double dt, std::size_t lo, std::size_t hi) {
     const double h = 0.5 * dt;
 #pragma omp simd
     for (std::size_t i = lo; i < hi; ++i) {
-      const double hm = h / m[i], hI = h / I[i];
-      const std::size_t k = 3 * static_cast<std::size_t>(s[i]);
-      v[3 * i] += f[3 * i] * hm + acc[k] * h;
-      v[3 * i + 1] += f[3 * i + 1] * hm + acc[k + 1] * h;
-      v[3 * i + 2] += f[3 * i + 2] * hm + acc[k + 2] * h;
+      const double hm = h / a.m[i], hI = h / a.I[i];
+      const std::size_t k = 3 * static_cast<std::size_t>(a.s[i]);
+      a.v[3 * i] += a.f[3 * i] * hm + a.acc[k] * h;
+      a.v[3 * i + 1] += a.f[3 * i + 1] * hm + a.acc[k + 1] * h;
+      a.v[3 * i + 2] += a.f[3 * i + 2] * hm + a.acc[k + 2] * h;
       if constexpr (kGas) {
-        const double hg = h / mg[i];
-        v[3 * i] += fg[3 * i] * hg, v[3 * i + 1] += fg[3 * i + 1] * hg, v[3 * i + 2] += fg[3 * i + 2] * hg;
+        const double hg = h / a.mg[i];
+        a.v[3 * i] += a.fg[3 * i] * hg, a.v[3 * i + 1] += a.fg[3 * i + 1] * hg, a.v[3 * i + 2] += a.fg[3 * i + 2] * hg;
       }
-      w[3 * i] += t[3 * i] * hI, w[3 * i + 1] += t[3 * i + 1] * hI, w[3 * i + 2] += t[3 * i + 2] * hI;
+      a.w[3 * i] += a.t[3 * i] * hI, a.w[3 * i + 1] += a.t[3 * i + 1] * hI, a.w[3 * i + 2] += a.t[3 * i + 2] * hI;
       if constexpr (kDrift)
-        x[3 * i] += v[3 * i] * dt, x[3 * i + 1] += v[3 * i + 1] * dt, x[3 * i + 2] += v[3 * i + 2] * dt;
+        a.x[3 * i] += a.v[3 * i] * dt, a.x[3 * i + 1] += a.v[3 * i + 1] * dt, a.x[3 * i + 2] += a.v[3 * i + 2] * dt;
     }
   }
 };
