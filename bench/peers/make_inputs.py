@@ -108,13 +108,16 @@ def lammps_input(a, rows, ntypes):
     o.append("units       si")
     o.append("atom_style  sphere")
     o.append("boundary    f f f")
+    o.append("newton      %s   # Newton's third law across ranks (LAMMPS default: on)" % a.newton)
     o.append("processors  ${procgrid}")
     o.append("comm_modify vel yes   # granular pairs need ghost velocities")
+    if a.sort:
+        o.append("atom_modify sort %s   # spatial sort: every N steps, bin size (LAMMPS default: 1000 0.0)" % a.sort)
     o.append("read_data   ${fixture}")
     o.append("reset_timestep 0")
     o.append("")
-    o.append("# neighbour list: bin, skin 20 um, check every step (rebuild once any particle moved skin/2)")
-    o.append("neighbor     ${skin} bin")
+    o.append("# neighbour list: skin, check every step (rebuild once any particle moved skin/2)")
+    o.append("neighbor     ${skin} %s" % a.neigh)
     o.append("neigh_modify delay 0 every 1 check yes")
     o.append("")
     o.append("# contacts: pair gran/hooke/history Kn Kt gamma_n gamma_t xmu dampflag")
@@ -167,6 +170,8 @@ def liggghts_input(a, rows, ntypes):
     o.append("units       si")
     o.append("atom_style  granular   # = sphere: id type diameter density x y z")
     o.append("atom_modify map array")
+    if a.sort:
+        o.append("atom_modify sort %s   # spatial sort: every N steps, bin size (default: 1000 0.0)" % a.sort)
     o.append("boundary    f f f")
     o.append("newton      off        # LIGGGHTS granular pair styles require newton off")
     o.append("processors  ${procgrid}")
@@ -229,6 +234,12 @@ def main():
     p.add_argument("--skin", type=float, default=20e-6)
     p.add_argument("--thermo", type=int, default=1000, help="thermo interval [steps]")
     p.add_argument("--procgrid", default="* 1 1", help="LAMMPS 'processors' grid")
+    # Settings that change the speed, not the physics (bench/peers/find_fastest.sh tries them)
+    p.add_argument("--newton", choices=("on", "off"), default="on",
+                   help="LAMMPS newton setting (LIGGGHTS's granular pairs need off, always written)")
+    p.add_argument("--sort", default="", help="atom_modify sort 'N binsize' (empty: the code's default, 1000 0.0)")
+    p.add_argument("--neigh", choices=("bin", "multi"), default="bin",
+                   help="LAMMPS neighbour style (LIGGGHTS: bin always)")
     a = p.parse_args()
 
     fixture = os.path.abspath(a.fixture)

@@ -5,8 +5,12 @@
 #
 # Usage: bench/peers/run_peers.sh [--work DIR] [--steps N] [--procs "1 2"]
 #                                 [--peers "lammps liggghts"] [--repeats N] [--quiet-wait S]
-#                                 [-- make_inputs.py flags]
-# Environment variables WORK, STEPS, PROCS, PEERS, REPEATS, QUIET_WAIT give the same defaults.
+#                                 [--config FILE|none] [-- make_inputs.py flags]
+# Environment variables WORK, STEPS, PROCS, PEERS, REPEATS, QUIET_WAIT, CONFIG give the same defaults.
+# --config FILE: each peer's fastest settings per process count (default: fastest.conf next
+# to this file, written from bench/peers/find_fastest.sh's search); lines "peer procs
+# make_inputs.py flags"; none: every run with make_inputs.py's defaults. The flags after --
+# come after the file's, so they win.
 # --quiet-wait S: before each run wait up to S seconds until the machine is idle (all CPUs
 # together under 15% busy over 2 s), so that other jobs do not steal cores from the timing.
 #
@@ -24,6 +28,7 @@ PROCS="${PROCS:-1 2}"
 PEERS="${PEERS:-lammps liggghts}"
 REPEATS="${REPEATS:-1}"
 QUIET_WAIT="${QUIET_WAIT:-0}"
+CONFIG="${CONFIG:-$HERE/fastest.conf}"
 EXTRA=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -33,13 +38,18 @@ while [ $# -gt 0 ]; do
     --peers) PEERS="$2"; shift 2 ;;
     --repeats) REPEATS="$2"; shift 2 ;;
     --quiet-wait) QUIET_WAIT="$2"; shift 2 ;;
+    --config) CONFIG="$2"; shift 2 ;;
     --) shift; EXTRA=("$@"); break ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "run_peers.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 
 log() { echo "run_peers: $*" >&2; }
+if [ "$CONFIG" != none ] && [ ! -f "$CONFIG" ]; then
+  echo "run_peers.sh: no config file $CONFIG (--config none runs make_inputs.py's defaults)" >&2
+  exit 2
+fi
 
 # percent of all CPU time that was busy over the next $1 seconds (from /proc/stat)
 busy_pct() {
@@ -98,12 +108,29 @@ NPART=$(awk '/ atoms$/ {print $1; exit}' "$(sed -n 's/^variable fixture *string 
 ALL="$WORK/peers_all.txt"
 : > "$ALL"
 
+# The settings of one (peer, procs) from the config file, one flag per line.
+config_flags() {  # peer procs
+  [ "$CONFIG" = none ] && return 0
+  python3 - "$CONFIG" "$1" "$2" <<'PY'
+import shlex, sys
+for line in open(sys.argv[1]):
+    w = shlex.split(line.split("#")[0])
+    if len(w) >= 2 and w[0] == sys.argv[2] and w[1] == sys.argv[3]:
+        print("\n".join(w[2:]))
+PY
+}
+
 # --- 3. one run: prints its result line
 run_one() {  # peer procs rep
   local peer=$1 np=$2 rep=$3
   local exe=${EXE[$peer]} d="$WORK/$peer-np$np-r$rep"
   rm -rf "$d"; mkdir -p "$d"
-  cp "$WORK/in.$peer" "$d/in.$peer"
+  local flags=() tag
+  mapfile -t flags < <(config_flags "$peer" "$np")
+  flags+=("${EXTRA[@]}")
+  python3 "$HERE/make_inputs.py" --out "$d" --steps "$STEPS" "${flags[@]}" >/dev/null
+  # the settings as one word for the result line: flags joined by ',', spaces as '_'
+  tag=$(printf '%s\n' "${flags[@]}" | sed 's/ /_/g' | paste -sd, -)
   local load; load=$(wait_quiet)
   local rc=0 s0 s1 t0 t1
   s0=$(awk '/^cpu /{print $2+$3+$4+$7+$8+$9}' /proc/stat); t0=$(date +%s.%N)
@@ -139,7 +166,7 @@ run_one() {  # peer procs rep
   others=$(awk -v a="$s0" -v b="$s1" -v t0="$t0" -v t1="$t1" -v own="$own" -v hz="$(getconf CLK_TCK)" \
     'BEGIN { o=100*((b-a)/hz-own)/(t1-t0); if (o<0) o=0; printf "%.0f", o }')
   awk -v peer="$peer" -v np="$np" -v npart="$NPART" -v rss="$rss_sum" -v rssl="$rss_list" \
-      -v cpu="$cpu" -v load="$load" -v rep="$rep" -v others="$others" '
+      -v cpu="$cpu" -v load="$load" -v rep="$rep" -v others="$others" -v config="${tag:-defaults}" '
     /^Loop time of/ { loop=$4; steps=$9; atoms=$12 }
     /^Neigh +\|/ { neigh=$NF }                                    # LAMMPS breakdown table
     /^Neigh time \(%\)/ { neigh=$NF; gsub(/[()]/, "", neigh) }    # LIGGGHTS breakdown
@@ -149,8 +176,8 @@ run_one() {  # peer procs rep
     /^Dangerous builds/ { dang=$NF }
     /^GRANFLOW_PEER/ { for (i=2;i<=NF;i++) { split($i,kv,"="); v[kv[1]]=kv[2] } }
     END {
-      printf "peer=%s procs=%d particles=%d steps=%d loop_s=%.4f particle_steps_per_s=%.4g peak_rss_kb=%d peak_rss_kb_per_rank=%s neigh_pct=%s neigh_builds=%s dangerous_builds=%s cpu_pct=%s busy_before_pct=%s others_cpu_pct=%s mean_z_end=%s atoms_end=%s version=%s rep=%d\n", \
-        peer, np, npart, steps, loop, npart*steps/loop, rss, rssl, neigh, builds, dang, cpu, load, others, v["mean_z_end"], v["atoms_end"], ver, rep
+      printf "peer=%s procs=%d particles=%d steps=%d loop_s=%.4f particle_steps_per_s=%.4g peak_rss_kb=%d peak_rss_kb_per_rank=%s neigh_pct=%s neigh_builds=%s dangerous_builds=%s cpu_pct=%s busy_before_pct=%s others_cpu_pct=%s mean_z_end=%s atoms_end=%s version=%s rep=%d config=%s\n", \
+        peer, np, npart, steps, loop, npart*steps/loop, rss, rssl, neigh, builds, dang, cpu, load, others, v["mean_z_end"], v["atoms_end"], ver, rep, config
     }' "$d/out.txt"
 }
 
