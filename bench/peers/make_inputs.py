@@ -89,6 +89,17 @@ def write_vars(out, rows, comment="#"):
             out.append("variable %-*s equal  %s   %s %s" % (width, name, value, comment, why))
 
 
+def gz_line(a):
+    """The box-frame gravity. The default is the phase of the shared figures'
+    comparison (granflow's box at phase pi, the bed first pressed on the floor);
+    --phase P is the box z = A sin(w t + P), whose frame feels
+    g_z = -g + A w^2 sin(w t + P) (P = pi: the default, written as before)."""
+    if a.phase is None:
+        return "variable gz equal -v_g-v_A*v_w*v_w*sin(v_w*time)"
+    return ("variable phase equal %r   # the box's phase [rad] (granflow's vibrating_box phase)\n"
+            "variable gz equal -v_g+v_A*v_w*v_w*sin(v_w*time+v_phase)" % a.phase)
+
+
 def lammps_input(a, rows, ntypes):
     o = []
     o.append("# granflow peer benchmark: LAMMPS (Debian 29 Sep 2021) input, written by bench/peers/make_inputs.py")
@@ -103,7 +114,7 @@ def lammps_input(a, rows, ntypes):
     o.append("# box-frame gravity g_z(t) = -g - A w^2 sin(w t); 'time' is the simulation time, 0 at the start")
     o.append("# (read_data leaves the step at 0). fix gravity evaluates an equal-style magnitude every step, in")
     o.append("# post_force, i.e. at t_(n+1) for the force on x_(n+1): the right time for velocity Verlet.")
-    o.append("variable gz equal -v_g-v_A*v_w*v_w*sin(v_w*time)")
+    o.append(gz_line(a))
     o.append("")
     o.append("units       si")
     o.append("atom_style  sphere")
@@ -165,7 +176,7 @@ def liggghts_input(a, rows, ntypes):
     o.append("variable w  equal 2.0*PI*v_f")
     o.append("variable A  equal v_Gamma*v_g/(v_w*v_w)")
     o.append("# box-frame gravity g_z(t) = -g - A w^2 sin(w t) (see in.lammps; same fix gravity semantics)")
-    o.append("variable gz equal -v_g-v_A*v_w*v_w*sin(v_w*time)")
+    o.append(gz_line(a))
     o.append("")
     o.append("units       si")
     o.append("atom_style  granular   # = sphere: id type diameter density x y z")
@@ -235,6 +246,9 @@ def main():
     p.add_argument("--thermo", type=int, default=1000, help="thermo interval [steps]")
     p.add_argument("--procgrid", default="* 1 1", help="LAMMPS 'processors' grid")
     # Settings that change the speed, not the physics (bench/peers/find_fastest.sh tries them)
+    p.add_argument("--phase", type=float, default=None,
+                   help="the box's phase [rad]: g_z = -g + A w^2 sin(w t + phase) (default: pi, "
+                        "written as -g - A w^2 sin(w t))")
     p.add_argument("--newton", choices=("on", "off"), default="on",
                    help="LAMMPS newton setting (LIGGGHTS's granular pairs need off, always written)")
     p.add_argument("--sort", default="", help="atom_modify sort 'N binsize' (empty: the code's default, 1000 0.0)")
