@@ -241,16 +241,27 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   // same at every thread count.
   constexpr std::size_t kChunk = 4096;
   const std::size_t nc = (n + kChunk - 1) / kChunk;
-  auto chunk = [&](int b) {
-    const std::size_t lo = static_cast<std::size_t>(b) * kChunk;
+  auto chunk = [&](std::size_t b) {
+    const std::size_t lo = b * kChunk;
     return std::pair{lo, std::min(n, lo + kChunk)};
   };
   // Pass 1: the largest excess over the half-skins, and the box around the
   // slow particles' dx_i.
+  // The chunks go to the threads in contiguous runs, as parallel_ranges
+  // hands out particles, so that each thread reads the positions its own
+  // integrator pass wrote (handed out in turn, half of them came from the
+  // other core's cache at every step).
+  const int teams = nc > 1 ? std::min(threads, static_cast<int>(nc)) : 1;
+  auto over_chunks = [&](auto&& f) {
+    parallel_blocks(teams, teams, [&](int t) {
+      const auto [c0, c1] = block_range(nc, teams, t);
+      for (std::size_t b = c0; b < c1; ++b) f(b);
+    });
+  };
   std::vector<Extent> part(nc);
-  parallel_blocks(static_cast<int>(nc), nc > 1 ? threads : 1, [&](int b) {
+  over_chunks([&](std::size_t b) {
     const auto [lo, hi] = chunk(b);
-    part[static_cast<std::size_t>(b)] = displacement_extent(x, x0, h, h0, lo, hi);
+    part[b] = displacement_extent(x, x0, h, h0, lo, hi);
   });
   Extent all;
   for (const Extent& q : part) {
@@ -274,9 +285,9 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   // Pass 3: the slow particles' mean displacement, summed in order within
   // each chunk, then chunk by chunk.
   std::vector<std::array<double, 3>> sums(nc);
-  parallel_blocks(static_cast<int>(nc), nc > 1 ? threads : 1, [&](int b) {
+  over_chunks([&](std::size_t b) {
     const auto [lo, hi] = chunk(b);
-    sums[static_cast<std::size_t>(b)] = slow_displacement_sum(x, x0, h, h0, lo, hi);
+    sums[b] = slow_displacement_sum(x, x0, h, h0, lo, hi);
   });
   double sum[3] = {0, 0, 0};
   for (const auto& q : sums)
