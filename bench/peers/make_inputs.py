@@ -245,10 +245,10 @@ def main():
     p.add_argument("--skin", type=float, default=20e-6)
     p.add_argument("--thermo", type=int, default=1000, help="thermo interval [steps]")
     p.add_argument("--procgrid", default="* 1 1", help="LAMMPS 'processors' grid")
-    # Settings that change the speed, not the physics (bench/peers/find_fastest.sh tries them)
     p.add_argument("--phase", type=float, default=None,
                    help="the box's phase [rad]: g_z = -g + A w^2 sin(w t + phase) (default: pi, "
                         "written as -g - A w^2 sin(w t))")
+    # Settings that change the speed, not the physics (bench/peers/find_fastest.sh tries them)
     p.add_argument("--newton", choices=("on", "off"), default="on",
                    help="LAMMPS newton setting (LIGGGHTS's granular pairs need off, always written)")
     p.add_argument("--sort", default="", help="atom_modify sort 'N binsize' (empty: the code's default, 1000 0.0)")

@@ -102,6 +102,8 @@ export OMP_NUM_THREADS=1   # the Debian LAMMPS is built with OpenMP; keep one th
 # --- 2. inputs
 mkdir -p "$WORK"
 bash "$HERE/../unpack_bed.sh" >/dev/null
+# (each run writes its own inputs with its settings, in run_one; these give the fixture
+# and its particle count)
 python3 "$HERE/make_inputs.py" --out "$WORK" --steps "$STEPS" "${EXTRA[@]}" >&2
 NPART=$(awk '/ atoms$/ {print $1; exit}' "$(sed -n 's/^variable fixture *string *\([^ ]*\).*/\1/p' "$WORK/in.lammps")")
 

@@ -49,7 +49,7 @@ inline void axis_weights(double s, int n, int& i0, int& i1, double& f) {
 // from the thread count) sums in particle order into a band of cells: the
 // particles are sorted by cell, so a chunk's band is a slab of the grid. The
 // chunks are handed to the threads in contiguous runs, as parallel_ranges
-// hands out particles, so that a thread reads what it wrote.
+// hands out particles, so that a thread reads what it wrote (parallel_chunks).
 template <std::size_t K, class Add, class Finish>
 void spread_to_cells(const CellWeights* weights, std::size_t n, int threads, Add add, Finish finish) {
   constexpr std::size_t kChunk = 4096;
@@ -59,24 +59,20 @@ void spread_to_cells(const CellWeights* weights, std::size_t n, int threads, Add
     std::vector<double> sums;            // K per cell
   };
   std::vector<Band> bands(chunks);
-  const int teams = chunks > 1 && n >= 1024 ? std::min(threads, static_cast<int>(chunks)) : 1;
-  parallel_blocks(teams, teams, [&](int t) {
-    const auto [c0, c1] = block_range(chunks, teams, t);
-    for (std::size_t c = c0; c < c1; ++c) {
-      const std::size_t lo = c * kChunk, hi = std::min(n, lo + kChunk);
-      std::uint32_t first = UINT32_MAX, last = 0;
-      for (std::size_t i = lo; i < hi; ++i)
-        for (int k = 0; k < weights[i].n; ++k)
-          first = std::min(first, weights[i].cell[k]), last = std::max(last, weights[i].cell[k]);
-      Band& band = bands[c];
-      if (first > last) continue;  // (no weights at all)
-      band.first = first;
-      band.count = last - first + 1;
-      band.sums.assign(std::size_t{band.count} * K, 0.0);
-      double* sums = band.sums.data() - std::size_t{first} * K;  // indexed by cell
-      for (std::size_t i = lo; i < hi; ++i)
-        for (int k = 0; k < weights[i].n; ++k) add(i, k, sums + std::size_t{weights[i].cell[k]} * K);
-    }
+  parallel_chunks(chunks, n >= 1024 ? threads : 1, [&](std::size_t c) {
+    const std::size_t lo = c * kChunk, hi = std::min(n, lo + kChunk);
+    std::uint32_t first = UINT32_MAX, last = 0;
+    for (std::size_t i = lo; i < hi; ++i)
+      for (int k = 0; k < weights[i].n; ++k)
+        first = std::min(first, weights[i].cell[k]), last = std::max(last, weights[i].cell[k]);
+    Band& band = bands[c];
+    if (first > last) return;  // (no weights at all)
+    band.first = first;
+    band.count = last - first + 1;
+    band.sums.assign(std::size_t{band.count} * K, 0.0);
+    double* sums = band.sums.data() - std::size_t{first} * K;  // indexed by cell
+    for (std::size_t i = lo; i < hi; ++i)
+      for (int k = 0; k < weights[i].n; ++k) add(i, k, sums + std::size_t{weights[i].cell[k]} * K);
   });
   for (const Band& band : bands)
     for (std::uint32_t q = 0; q < band.count; ++q) finish(band.first + q, band.sums.data() + std::size_t{q} * K);

@@ -247,19 +247,8 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   };
   // Pass 1: the largest excess over the half-skins, and the box around the
   // slow particles' dx_i.
-  // The chunks go to the threads in contiguous runs, as parallel_ranges
-  // hands out particles, so that each thread reads the positions its own
-  // integrator pass wrote (handed out in turn, half of them came from the
-  // other core's cache at every step).
-  const int teams = nc > 1 ? std::min(threads, static_cast<int>(nc)) : 1;
-  auto over_chunks = [&](auto&& f) {
-    parallel_blocks(teams, teams, [&](int t) {
-      const auto [c0, c1] = block_range(nc, teams, t);
-      for (std::size_t b = c0; b < c1; ++b) f(b);
-    });
-  };
   std::vector<Extent> part(nc);
-  over_chunks([&](std::size_t b) {
+  parallel_chunks(nc, threads, [&](std::size_t b) {
     const auto [lo, hi] = chunk(b);
     part[b] = displacement_extent(x, x0, h, h0, lo, hi);
   });
@@ -285,7 +274,7 @@ bool NeighborList::needs_rebuild(const ParticleArrays& p) const {
   // Pass 3: the slow particles' mean displacement, summed in order within
   // each chunk, then chunk by chunk.
   std::vector<std::array<double, 3>> sums(nc);
-  over_chunks([&](std::size_t b) {
+  parallel_chunks(nc, threads, [&](std::size_t b) {
     const auto [lo, hi] = chunk(b);
     sums[b] = slow_displacement_sum(x, x0, h, h0, lo, hi);
   });

@@ -4,7 +4,9 @@
 // so a run gives identical results run to run for a given thread count.
 // Without OpenMP (e.g. the clang fuzz build) the blocks run one after another.
 #pragma once
+#include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <utility>
 
 namespace granflow {
@@ -41,6 +43,20 @@ void parallel_ranges(std::size_t n, int threads, F&& f) {
   parallel_blocks(threads, threads, [&](int b) {
     const auto [lo, hi] = block_range(n, threads, b);
     f(lo, hi);
+  });
+}
+
+// body(c) for c = 0 .. chunks-1, chunks of a size fixed apart from the
+// thread count (so that per-chunk sums are the same at any count), handed to
+// the threads in contiguous runs, as parallel_ranges hands out particles: a
+// thread reads what its own particle passes wrote (handed out in turn, half
+// of them would come from the other core's cache).
+template <class F>
+void parallel_chunks(std::size_t chunks, int threads, F&& f) {
+  const int teams = chunks > 1 ? std::min(threads, static_cast<int>(chunks)) : 1;
+  parallel_blocks(teams, teams, [&](int t) {
+    const auto [c0, c1] = block_range(chunks, teams, t);
+    for (std::size_t c = c0; c < c1; ++c) f(c);
   });
 }
 
