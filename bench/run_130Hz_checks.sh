@@ -23,11 +23,15 @@
 # 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 11 in all.
 # Results: $OUT/<check>/sweep.csv (outcome, mixing index, time to form), and
 # for the layers: python3 tools/layers.py $OUT/<check>/<point> --from 8 --to 10
+# A finished check's small files (sweep --keep) also go to
+# docs/validation/results/checks_130Hz/<check>/ (KEEP=DIR: DIR/<check>):
+# commit them, and a clone on another machine counts that check done.
 #   bash bench/run_130Hz_checks.sh
 #   CHECKS="grid_coarse box_tall" bash bench/run_130Hz_checks.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$root/runs/checks_130Hz}
+keep=${KEEP:-$root/docs/validation/results/checks_130Hz}
 checks=${CHECKS:-grid_coarse box_tall beetstra di_felice time_step grid_fine stiffness}
 targs=()
 if [ -n "${THREADS:-}" ]; then targs=(--threads "$THREADS"); fi
@@ -56,7 +60,7 @@ vary_for() {
 for c in $checks; do
   vary=$(vary_for "$c")
   if "$gf" sweep "$scene" --vary "$vary" --vary simulation.end_time=10 --jobs 1 "${targs[@]}" \
-      --output "$out/$c" > "$out/$c.log" 2>&1; then
+      --output "$out/$c" --keep "$keep/$c" > "$out/$c.log" 2>&1; then
     echo "$c: $out/$c/sweep.csv"
   else
     echo "$c: failed, see $out/$c.log"

@@ -235,8 +235,30 @@ def series_columns(run_dir, f, groups):
     return cols, f.filename
 
 
+def read_segregation_csv(csv_path):
+    """The segregation series from series.csv alone (a run folder kept by
+    `granflow sweep --keep`, without particles.h5): the analyses are the
+    columns INSTANCE.mixing_index, the species those of INSTANCE.mean_height_*
+    in the order the analysis wrote them."""
+    with open(csv_path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    head = rows[0] if rows else []
+    groups = [h[: -len(".mixing_index")] for h in head if h.endswith(".mixing_index")]
+    if "time" not in head or not groups or len(rows) < 2:
+        raise Failure(f"{csv_path}: no time and mixing index columns (add a `segregation` component and a "
+                      "scalar_series writer to the scene)")
+    data = np.array([[float(x) if x else np.nan for x in r] for r in rows[1:] if len(r) == len(head)])
+    cols = {h: data[:, k] for k, h in enumerate(head)}
+    prefix = f"{groups[0]}.mean_height_"
+    species = [h[len(prefix):] for h in head if h.startswith(prefix)]
+    return csv_path, groups, cols, csv_path, species
+
+
 def read_segregation(run_dir, file):
     """A run's segregation series: (path, groups, columns, source, species names)."""
+    csv_path = os.path.join(run_dir, "series.csv")
+    if os.path.isdir(run_dir) and not os.path.exists(os.path.join(run_dir, file)) and os.path.isfile(csv_path):
+        return read_segregation_csv(csv_path)
     f, path = open_run(run_dir, file)
     with f:
         groups = segregation_groups(f)

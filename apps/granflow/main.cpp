@@ -37,8 +37,8 @@ commands:
   validate FILE [--set KEY=VALUE ...] [--allow-scene-plugins]
                      check a scenario (files, plugins, every parameter, the memory and
                      disk it plans against this machine) without running it
-  sweep FILE --vary KEY=V1,V2,... [--vary ...] [--output DIR] [--jobs N] [--threads N]
-           [--allow-scene-plugins]
+  sweep FILE --vary KEY=V1,V2,... [--vary ...] [--output DIR] [--keep KEEP] [--jobs N]
+           [--threads N] [--allow-scene-plugins]
                      run the scene at every point of the grid of the --vary values
                      (keys that move together: --vary KEY1,KEY2=A1:B1,A2:B2, e.g.
                      a stiffness and the time step scaled to it;
@@ -49,7 +49,10 @@ commands:
                      ones continue from their last checkpoint). Writes DIR/sweep.csv
                      (outcome, time to form, mixing index, wall time, particle-steps/s
                      per run) and, for shaken scenes that classify segregation,
-                     DIR/phase_diagram.svg (Gamma against frequency)
+                     DIR/phase_diagram.svg (Gamma against frequency). --keep KEEP:
+                     each finished point's small files (scene, timing, outcome,
+                     series.csv, log) also in KEEP/<point>/, fit to commit; a
+                     point finished in KEEP is copied back, not run again
   study FILE --vary KEY=V1,V2,... [--vary ...] [sweep's options]
                      a sweep of numerical settings (default DIR runs/study-<scene>),
                      each point's cost and its error against point 0 (every --vary

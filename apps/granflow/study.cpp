@@ -355,7 +355,8 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
   fs::path out, scene;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--output" && i + 1 < args.size()) out = args[i + 1];
-    if (args[i] == "--vary" || args[i] == "--output" || args[i] == "--jobs" || args[i] == "--threads") {
+    if (args[i] == "--vary" || args[i] == "--output" || args[i] == "--jobs" || args[i] == "--threads" ||
+        args[i] == "--keep") {
       ++i;
       continue;
     }
@@ -366,6 +367,7 @@ int cmd_study(const std::vector<std::string>& args, const SweepContext& context)
     sweep_args.insert(sweep_args.end(), {"--output", out.string()});
   }
   const int rc = cmd_sweep(sweep_args, context);
+  if (rc >= 128) return rc;  // stopped by a signal: nothing to study yet
 
   const auto table = read_csv_file(out / "sweep.csv");
   if (table.size() < 2) throw RunError((out / "sweep.csv").string() + " holds no point");

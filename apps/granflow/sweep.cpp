@@ -10,9 +10,19 @@
 // is not run again; an unfinished one continues from its latest checkpoint
 // (--restart) or, without one, starts over. DIR/sweep.yaml records the scene
 // and the grid: a sweep resumes only into a folder of the same sweep.
+//
+// --keep KEEP: each finished point's small result files (kKeptFiles and its
+// log; no snapshots or checkpoints) are copied to KEEP/<point>/, with
+// sweep.csv and the phase diagram, so that they can be committed; a sweep
+// that finds a point finished in KEEP and not in DIR copies it back and does
+// not run it. That is how a sweep longer than a machine's life goes on from
+// a clone: the runs of one sitting are kept, the next sitting runs the rest.
+// A kept point counts only when its resolved scene is the point's, line for
+// line (else the sweep refuses, naming the line).
 #include "sweep.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +30,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -91,6 +102,7 @@ struct Point {
   std::vector<std::string> values;
   double frequency = NAN, gamma = NAN;  // of the scene's vibrating box, when it has one
   double memory = 0;                    // the run's planned memory [bytes]
+  std::string scene_text;               // the resolved scene (scenario.resolved.yaml's, without its # lines)
   // results
   std::string status = "pending";  // pending, done, failed (exit code)
   std::string outcome, final_state_time, mixing_index, wall, rate;
@@ -175,6 +187,66 @@ bool read_results(const fs::path& dir, Point& p) {
   p.final_state_time = get("final_state_time");
   p.mixing_index = get("mixing_index");
   return true;
+}
+
+// SIGTERM, SIGINT or SIGHUP while the runs go on: set here, and the sweep
+// stops its runs (the same signal to each), waits for them and exits, so
+// that no run goes on writing into the folder unwatched (a later sweep would
+// start a second one there).
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+// The files of a finished point that --keep copies: what sweep.csv, the
+// phase diagram and tools/render.py's curves are made from.
+const char* const kKeptFiles[] = {"scenario.resolved.yaml", "timing.txt", "segregation.txt", "series.csv"};
+
+// A text without its lines that start with '#' (the provenance header of
+// scenario.resolved.yaml and the notes a restart appends).
+std::vector<std::string> without_comments(std::istream& in) {
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);)
+    if (l.empty() || l[0] != '#') out.push_back(l);
+  return out;
+}
+
+// Copies a file through FILE.tmp and a rename, so that an interrupted copy
+// never leaves a half file under the final name.
+void copy_whole(const fs::path& from, const fs::path& to) {
+  const fs::path tmp = to.string() + ".tmp";
+  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing);
+  fs::rename(tmp, to);
+}
+
+// Copies a finished point's kept files and its log between a sweep folder
+// and a --keep folder (either way).
+void copy_point(const fs::path& from, const fs::path& to, const std::string& name) {
+  fs::create_directories(to / name);
+  fs::create_directories(to / "logs");
+  for (const char* f : kKeptFiles)
+    if (fs::exists(from / name / f)) copy_whole(from / name / f, to / name / f);
+  const fs::path log = fs::path("logs") / (name + ".log");
+  if (fs::exists(from / log)) copy_whole(from / log, to / log);
+}
+
+// Whether the point in KEEP/<name> was run from this point's scene: throws,
+// naming the first line that differs, when it was not.
+void check_kept_scene(const fs::path& keep, const Point& p) {
+  const fs::path file = keep / p.name / "scenario.resolved.yaml";
+  std::ifstream f(file);
+  if (!f)
+    throw InputError({}, file.string() + " is missing: the kept point " + p.name +
+                             " cannot be checked against its scene; remove " + (keep / p.name).string() +
+                             " to run it again");
+  std::istringstream now_text(p.scene_text);
+  const auto was = without_comments(f), now = without_comments(now_text);
+  if (was == now) return;
+  std::size_t i = 0;
+  while (i < was.size() && i < now.size() && was[i] == now[i]) ++i;
+  throw InputError({}, "the kept point " + (keep / p.name).string() + " was run from another scene: line " +
+                           std::to_string(i + 1) + " (without # lines) of its scenario.resolved.yaml is " +
+                           (i < was.size() ? "'" + was[i] + "'" : "missing") + ", this point's is " +
+                           (i < now.size() ? "'" + now[i] + "'" : "missing") +
+                           "; give another --keep folder, or remove that point's folder to run it again");
 }
 
 // The latest checkpoint of a run folder ("" when none).
@@ -376,7 +448,7 @@ long parse_count(const std::string& option, const std::string& v, long lo, long 
 }  // namespace
 
 int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context) {
-  fs::path scene, out;
+  fs::path scene, out, keep;
   std::vector<Axis> axes;
   int jobs = 0, threads = 0;
   bool allow_scene_plugins = false;
@@ -394,6 +466,8 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
       axes.push_back(parse_axis(v.substr(0, eq), v.substr(eq + 1), axes));
     } else if (a == "--output") {
       out = next("a folder");
+    } else if (a == "--keep") {
+      keep = next("a folder");
     } else if (a == "--jobs") {
       jobs = static_cast<int>(parse_count(a, next("a count"), 1, 1024));
     } else if (a == "--threads") {
@@ -401,8 +475,8 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     } else if (a == "--allow-scene-plugins") {
       allow_scene_plugins = true;
     } else if (!a.empty() && a[0] == '-') {
-      throw InputError({},
-                       "unknown sweep option '" + a + "' (--vary, --output, --jobs, --threads, --allow-scene-plugins)");
+      throw InputError(
+          {}, "unknown sweep option '" + a + "' (--vary, --output, --keep, --jobs, --threads, --allow-scene-plugins)");
     } else if (scene.empty()) {
       scene = a;
     } else {
@@ -458,11 +532,27 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
       Simulation sim(sc, r, opt);
       shaking(r, p);
       p.memory = sim.plan().memory_bytes;
+      p.scene_text = sim.settings().run_info.scenario_text;
     } catch (const InputError& e) {
       std::string where;
       for (const auto& s : p.assignments) where += (where.empty() ? "" : ", ") + s;
       throw InputError({}, std::string(e.what()) + " (in the sweep's point " + where + ")");
     }
+  }
+
+  // Points finished in KEEP: each checked against its point's scene before
+  // anything is written.
+  std::vector<bool> kept(points.size(), false);
+  for (std::size_t k = 0; k < points.size() && !keep.empty(); ++k) {
+    Point probe = points[k];
+    if (!fs::exists(keep / points[k].name) || !read_results(keep / points[k].name, probe)) continue;
+    check_kept_scene(keep, points[k]);
+    Point here = points[k];
+    if (fs::exists(out / points[k].name) && !read_results(out / points[k].name, here))
+      throw InputError({}, (keep / points[k].name).string() + " holds a finished run of the point " + points[k].name +
+                               ", and " + (out / points[k].name).string() +
+                               " an unfinished one; remove the one that should not count");
+    kept[k] = true;
   }
 
   // The folder: new, or this same sweep's to resume.
@@ -501,6 +591,14 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
               << number(limit / 1e9) << " GB): " << jobs << " at once\n";
   }
 
+  // Kept points copied in where DIR lacks them (their scenes were checked
+  // above; an unfinished run in DIR beside one was refused).
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!kept[k] || fs::exists(out / points[k].name)) continue;
+    copy_point(keep, out, points[k].name);
+    std::cout << "sweep: " << points[k].name << " finished in " << keep.string() << ", copied from there\n";
+  }
+
   const fs::path self = fs::read_symlink("/proc/self/exe");
   std::size_t already = 0;
   std::vector<std::size_t> pending;
@@ -509,6 +607,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     if (fs::exists(out / points[k].name) && read_results(out / points[k].name, points[k])) {
       points[k].status = "done";
       ++already;
+      if (!keep.empty() && !kept[k]) copy_point(out, keep, points[k].name);  // finished here, not yet kept
     } else {
       pending.push_back(k);
     }
@@ -564,12 +663,48 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     running[pid] = {k, std::chrono::steady_clock::now()};
     std::cout << "sweep: started " << p.name << " (" << how << ")\n" << std::flush;
   };
+  // (without SA_RESTART: the signal ends the wait below)
+  struct sigaction stop_action {};
+  stop_action.sa_handler = on_stop_signal;
+  sigemptyset(&stop_action.sa_mask);
+  g_stop_signal = 0;
+  const int stop_signals[] = {SIGTERM, SIGINT, SIGHUP};
+  for (int sig : stop_signals) sigaction(sig, &stop_action, nullptr);
+  auto stop_runs = [&]() {
+    const int sig = g_stop_signal;
+    for (const auto& [pid, r] : running) ::kill(pid, sig);
+    std::size_t stopped = 0;
+    for (const auto& [pid, r] : running) {
+      int ws = 0;
+      while (::waitpid(pid, &ws, 0) < 0 && errno == EINTR) {}
+      Point& p = points[r.point];
+      if (WIFEXITED(ws) && WEXITSTATUS(ws) == 0 && read_results(out / p.name, p)) {  // it had just finished
+        p.status = "done";
+        if (!keep.empty()) copy_point(out, keep, p.name);
+        continue;
+      }
+      p.status = "stopped (signal " + std::to_string(sig) + ")";
+      ++stopped;
+      std::ofstream(out / "logs" / (p.name + ".log"), std::ios::app)
+          << "== sweep: stopped by signal " << sig << "; the run continues from its last checkpoint when the sweep "
+          << "is run again\n";
+    }
+    for (int s : stop_signals) std::signal(s, SIG_DFL);
+    write_csv(out / "sweep.csv", axes, points);
+    if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
+    std::cout << "sweep: stopped by signal " << sig << "; " << stopped
+              << " run(s) stopped; run the sweep again to continue\n"
+              << std::flush;
+    return 128 + sig;
+  };
   while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) start_one(pending[next++]);
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs && !g_stop_signal)
+      start_one(pending[next++]);
+    if (g_stop_signal) return stop_runs();
     int wstatus = 0;
     const pid_t pid = ::waitpid(-1, &wstatus, 0);
     if (pid < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR) continue;  // (a stop signal: handled at the top)
       throw RunError(std::string("waiting for the sweep's runs: ") + std::strerror(errno));
     }
     auto it = running.find(pid);
@@ -588,6 +723,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::cout << "sweep: [" << finished << "/" << points.size() << "] " << p.name << ": ";
     if (ok) {
       p.status = "done";
+      if (!keep.empty()) copy_point(out, keep, p.name);
       std::cout << (p.outcome.empty() ? std::string("finished") : p.outcome);
       if (!p.final_state_time.empty()) std::cout << " since t = " << p.final_state_time << " s";
       if (!p.mixing_index.empty()) std::cout << ", mixing index " << p.mixing_index;
@@ -601,8 +737,11 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     }
     std::cout << "\n" << std::flush;
     write_csv(out / "sweep.csv", axes, points);
+    if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
   }
+  if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
 
+  for (int sig : stop_signals) std::signal(sig, SIG_DFL);
   std::cout << "sweep: results in " << (out / "sweep.csv").string() << "\n";
   const bool shaken = std::all_of(points.begin(), points.end(),
                                   [](const Point& p) { return std::isfinite(p.frequency) && std::isfinite(p.gamma); });
@@ -611,6 +750,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     write_phase_diagram(out / "phase_diagram.svg", "where the heavy species ends up: " + scene.filename().string(),
                         points);
     std::cout << "sweep: phase diagram in " << (out / "phase_diagram.svg").string() << "\n";
+    if (!keep.empty()) copy_whole(out / "phase_diagram.svg", keep / "phase_diagram.svg");
   }
   return any_failed ? 3 : 0;
 }

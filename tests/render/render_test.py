@@ -110,6 +110,18 @@ with tempfile.TemporaryDirectory() as tmp:
     if p.returncode == 0:
         check(mpimg.imread(p.stdout.strip()).shape[1] == 840, "mixing plot is 7 in x 120 dpi wide")
 
+    # A folder kept by `granflow sweep --keep` (series.csv, no particles.h5):
+    # the same picture, pixel for pixel, from the CSV alone.
+    kept = os.path.join(tmp, "kept", os.path.basename(run_dir))  # the same name: the title shows it
+    os.makedirs(kept)
+    shutil.copy(os.path.join(run_dir, "series.csv"), kept)
+    q = run(["/usr/bin/python3", render, "mixing", kept])
+    check(q.returncode == 0 and "5 samples from " + os.path.join(kept, "series.csv") in q.stderr,
+          "mixing of a kept folder, from series.csv alone: " + q.stderr.strip())
+    if p.returncode == 0 and q.returncode == 0:
+        check(np.array_equal(mpimg.imread(p.stdout.strip()), mpimg.imread(q.stdout.strip())),
+              "the kept folder's picture is the full folder's")
+
     # Two runs in one picture: a line per run (the first black, the second red) in both panels.
     p = run(["/usr/bin/python3", render, "mixing", *runs, "--out", os.path.join(tmp, "cmp")])
     check(p.returncode == 0 and p.stdout.strip().endswith("cmp/mixing_compare.png"), "render.py mixing of two runs: " + p.stdout.strip())

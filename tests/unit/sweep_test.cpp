@@ -3,6 +3,9 @@
 // velocity, set from outside, takes it), a wrong key is named with a
 // suggestion, and a sweep runs every point of its grid, collects one CSV,
 // draws its phase diagram, and resumes without redoing a finished run.
+#include <sys/wait.h>
+
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -194,6 +197,95 @@ TEST(Sweep, ResumesWithoutRedoingAFinishedRunAndDrawsThePhaseDiagram) {
   r = run_cli("sweep bed.yaml --output sw --vary components.box.frequency=50,150", d.path());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("records another sweep"), std::string::npos) << r.err;
+}
+
+// --keep: the finished points' small files (no snapshots, no checkpoints)
+// in KEEP; a new sweep folder (another machine, a clone with KEEP committed)
+// takes them from there without running them; a changed scene or an
+// unfinished run beside a kept one is refused.
+TEST(Sweep, KeptPointsGoOnInAnotherFolderWithoutRunningAgain) {
+  TempDir d;
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  const std::string grid = " --vary components.box.frequency=50,100 --keep kept";
+  auto r = run_cli("sweep bed.yaml --output first" + grid, d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto first = csv_rows(d.path() / "first/sweep.csv");
+  ASSERT_EQ(first.size(), 3u);
+  for (std::size_t k = 1; k < first.size(); ++k) {
+    const fs::path kept = d.path() / "kept" / first[k].back();
+    for (const char* f : {"scenario.resolved.yaml", "timing.txt", "segregation.txt"})
+      EXPECT_TRUE(fs::exists(kept / f)) << kept / f;
+    EXPECT_EQ(gftest::read_file(kept / "segregation.txt"),
+              gftest::read_file(d.path() / "first" / first[k].back() / "segregation.txt"));
+    EXPECT_TRUE(fs::exists(d.path() / "kept/logs" / (first[k].back() + ".log")));
+    for (const auto& e : fs::directory_iterator(kept)) EXPECT_NE(e.path().extension(), ".h5") << e.path();
+  }
+  EXPECT_TRUE(fs::exists(d.path() / "kept/sweep.csv"));
+  EXPECT_TRUE(fs::exists(d.path() / "kept/phase_diagram.svg"));
+
+  // Another folder, the same KEEP: nothing runs, the same results come back.
+  r = run_cli("sweep bed.yaml --output second" + grid, d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("(2 already done)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("sweep: started"), std::string::npos) << r.out;
+  const auto second = csv_rows(d.path() / "second/sweep.csv");
+  ASSERT_EQ(second.size(), first.size());
+  for (std::size_t k = 1; k < first.size(); ++k) {
+    EXPECT_EQ(second[k], first[k]);  // outcome, index, wall time and rate from the kept files and log
+    EXPECT_FALSE(fs::exists(d.path() / "second" / first[k].back() / "particles.h5"));
+  }
+
+  // A kept point from another scene is refused, naming the line.
+  std::string changed = kShaken;
+  changed.replace(changed.find("restitution: 0.9"), 16, "restitution: 0.8");
+  std::ofstream(d.path() / "bed.yaml") << changed;
+  r = run_cli("sweep bed.yaml --output third" + grid, d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("was run from another scene"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("restitution: 0.9"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d.path() / "third"));  // refused before anything was written
+
+  // An unfinished run in the folder beside a finished kept one: refused.
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  fs::remove(d.path() / "first" / first[1].back() / "timing.txt");
+  r = run_cli("sweep bed.yaml --output first" + grid, d.path());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("an unfinished one"), std::string::npos) << r.err;
+}
+
+// A sweep stopped by a signal (SIGTERM to the sweep alone: `timeout
+// --foreground`, as `kill PID` or a batch system sends it) stops its runs
+// with the same signal and waits
+// for them: no run goes on writing into the folder unwatched, where a later
+// sweep would start a second one. sweep.csv says which point was stopped.
+TEST(Sweep, AStopSignalStopsItsRunsToo) {
+  TempDir d;
+  std::string scene = kShaken;
+  scene.replace(scene.find("end_time: 0.002 s"), 17, "end_time: 0.5 s");  // (many seconds)
+  std::ofstream(d.path() / "bed.yaml") << scene;
+  const std::string cmd = "cd '" + d.path().string() +
+                          "' && GRANFLOW_CONFIG=/nonexistent timeout --foreground -s TERM 2 '" + GRANFLOW_EXE +
+                          "' sweep bed.yaml --output sw --vary components.box.frequency=50 --threads 1 > out 2> err";
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 124);  // timeout sent its signal
+  const std::string out = gftest::read_file(d.path() / "out");
+  EXPECT_NE(out.find("sweep: started 0_frequency=50"), std::string::npos) << out;
+  EXPECT_NE(out.find("sweep: stopped by signal 15; 1 run(s) stopped"), std::string::npos) << out;
+  // No process left working in this test's folder (the runs' paths are relative to it).
+  int left = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.empty() || !std::isdigit(static_cast<unsigned char>(pid[0]))) continue;
+    std::error_code ec;
+    if (fs::read_symlink(e.path() / "cwd", ec) == d.path()) ++left;
+  }
+  EXPECT_EQ(left, 0);
+  const auto rows = csv_rows(d.path() / "sw/sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][2], "stopped (signal 15)");  // (point, frequency, status, ...)
+  EXPECT_NE(gftest::read_file(d.path() / "sw/logs" / (rows[1].back() + ".log")).find("stopped by signal 15"),
+            std::string::npos);
 }
 
 // A bad value fails before any run starts, naming the point.
