@@ -60,8 +60,37 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
     if (c.info->family == Family::integrator && (c.info->stages & bit(Stage::initial_integrate)))
       positions_lead_ = true;
   }
+  // Fused kicks need the integrator alone in its two stages, every step.
+  {
+    constexpr StageMask kSplit = bit(Stage::initial_integrate) | bit(Stage::integrate);
+    constexpr StageMask kFusable = kSplit | bit(Stage::fused_integrate);
+    int in_split = 0;
+    for (const auto& e : scheduler_.entries()) {
+      if (!(e.stages & kSplit)) continue;
+      ++in_split;
+      can_fuse_kicks_ = (e.stages & kFusable) == kFusable && e.every == 1;
+    }
+    can_fuse_kicks_ = can_fuse_kicks_ && in_split == 1;
+  }
   time_ = settings_.start_time;
   check_resources(scenario, families);
+}
+
+// Whether step `step_index`'s `integrate` call may wait for the next step's
+// fused_integrate (stages.hpp): decided from the schedule alone, so the same
+// in every run of the scene.
+bool Simulation::defer_kick(std::int64_t step_index) const {
+  return can_fuse_kicks_ && step_index + 1 < settings_.steps && !scheduler_.due(Stage::gas_step, step_index) &&
+         !scheduler_.due(Stage::post_step, step_index) && !scheduler_.due(Stage::output, step_index);
+}
+
+// The pending second half kick, for whatever needs the state whole (a
+// checkpoint, the end of advance()).
+void Simulation::apply_pending_kick() {
+  if (!kick_pending_) return;
+  RunContext ctx = context();
+  scheduler_.run_stage(Stage::integrate, ctx, step_ - 1);
+  kick_pending_ = false;
 }
 
 // The scene's plan against the machine, before anything is read or written
@@ -171,15 +200,18 @@ void Simulation::update_neighbors() {
   });
 }
 
-void Simulation::clear_forces() {
+// forces_zeroed: the fused pass has zeroed the forces and torques as it read
+// them (stages.hpp); the per-species accelerations are still to clear.
+void Simulation::clear_forces(bool forces_zeroed) {
   scheduler_.run_core("clear forces", Stage::pre_force, [&] {
     auto& P = state_.particles;
     Vec3* f = P.force();
     Vec3* t = P.torque();
-    parallel_ranges(P.size(), settings_.threads, [&](std::size_t lo, std::size_t hi) {
-      std::fill(f + lo, f + hi, Vec3::Zero());
-      std::fill(t + lo, t + hi, Vec3::Zero());
-    });
+    if (!forces_zeroed)
+      parallel_ranges(P.size(), settings_.threads, [&](std::size_t lo, std::size_t hi) {
+        std::fill(f + lo, f + hi, Vec3::Zero());
+        std::fill(t + lo, t + hi, Vec3::Zero());
+      });
     std::fill(state_.species_acceleration.begin(), state_.species_acceleration.end(), Vec3::Zero());
   });
 }
@@ -336,20 +368,25 @@ void Simulation::step_once(bool settling) {
     scheduler_.run_stage(Stage::post_step, ctx, step_);
     return;
   }
-  scheduler_.run_stage(Stage::initial_integrate, ctx, step_);
+  const bool fused = kick_pending_;
+  scheduler_.run_stage(fused ? Stage::fused_integrate : Stage::initial_integrate, ctx, step_);
+  kick_pending_ = false;
   // Forces are evaluated at the time the positions have reached: t_{n+1}
   // after a split integrator's drift, t_n otherwise.
   if (positions_lead_) {
     ctx.time = settings_.start_time + static_cast<double>(step_ + 1) * settings_.time_step;
     ctx.velocity_time = ctx.time - 0.5 * settings_.time_step;
   }
-  clear_forces();
+  clear_forces(fused);
   update_neighbors();
   scheduler_.run_stage(Stage::pre_force, ctx, step_);
   scheduler_.run_stage(Stage::force, ctx, step_);
   scheduler_.run_stage(Stage::post_force, ctx, step_);
   ctx.time = ctx.velocity_time = time_;
-  scheduler_.run_stage(Stage::integrate, ctx, step_);
+  if (defer_kick(step_))
+    kick_pending_ = true;
+  else
+    scheduler_.run_stage(Stage::integrate, ctx, step_);
   // The clock advances: later stages see the state at t_{n+1}.
   const std::int64_t index = step_;
   ++step_;
@@ -370,6 +407,7 @@ void Simulation::step_once(bool settling) {
 void Simulation::advance(std::int64_t steps) {
   setup_only();
   for (std::int64_t i = 0; i < steps; ++i) step_once();
+  apply_pending_kick();
 }
 
 fs::path Simulation::run() {

@@ -80,6 +80,7 @@ std::string component_prefix(std::size_t k) {
 }  // namespace
 
 CheckpointData Simulation::capture() {
+  apply_pending_kick();  // the state as at the end of the step (velocities at t_{n+1})
   CheckpointData data;
   CheckpointWriter w(data);
   const RunInfo& info = settings_.run_info;

@@ -24,6 +24,8 @@ const char* stage_name(Stage s) {
       return "output";
     case Stage::finish:
       return "finish";
+    case Stage::fused_integrate:
+      return "fused_integrate";
   }
   return "?";
 }

@@ -135,7 +135,15 @@ TEST(Cli, RunPrintsTimingTableAndSavesIt) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("where the time went (5000 steps, 4000 particles"), std::string::npos) << r.out;
   const std::string t = gftest::read_file(d.path() / "o/timing.txt");
-  EXPECT_NE(t.find("integrator             velocity_verlet      initial_integrate        5000"), std::string::npos)
+  // The fountain writes its series every 100 steps: at those 50 steps the
+  // second half kick runs there (integrate), at the other 4950 it waits for
+  // the next step's fused pass (stages.hpp), and the 50 steps after an output
+  // (and the first) start with initial_integrate.
+  EXPECT_NE(t.find("integrator             velocity_verlet      fused_integrate          4950"), std::string::npos)
+      << t;
+  EXPECT_NE(t.find("integrator             velocity_verlet      initial_integrate          50"), std::string::npos)
+      << t;
+  EXPECT_NE(t.find("integrator             velocity_verlet      integrate                  50"), std::string::npos)
       << t;
   EXPECT_NE(gftest::read_file(d.path() / "o/scenario.resolved.yaml").find("velocity_verlet"), std::string::npos);
 }

@@ -61,7 +61,7 @@ class Simulation {
   void check_output_dir() const;
   void prepare_output_dir();
   void settle();
-  void clear_forces();
+  void clear_forces(bool forces_zeroed = false);
   void check_time_step();
   void update_neighbors();
   void initial_forces(bool settling = false);
@@ -94,6 +94,12 @@ class Simulation {
   std::string extended_from_;    // restore(): the checkpoint's scene when only its end_time differs
   std::string settle_summary_;
   bool positions_lead_ = false;  // a split integrator drifts before the forces
+  // Fused kicks (stages.hpp, fused_integrate): whether the scene's integrator
+  // allows them, and whether step step_ - 1's `integrate` call is pending.
+  bool can_fuse_kicks_ = false;
+  bool kick_pending_ = false;
+  bool defer_kick(std::int64_t step_index) const;
+  void apply_pending_kick();
   // Checkpoints written by this run (oldest first) and when the last was.
   std::vector<std::filesystem::path> checkpoints_;
   std::int64_t last_checkpoint_step_ = -1;

@@ -7,7 +7,8 @@
 //   pre_force         core clears forces and per-species accelerations; neighbour lists
 //   force             pair and body forces (contacts, drag, springs)
 //   post_force        force modifiers (rescaling, constraints)
-//   integrate         the integrator's main pass (symplectic Euler: kick and drift)
+//   integrate         the integrator's main pass (symplectic Euler: kick and drift;
+//                     velocity Verlet: the second half kick)
 //   -- the clock advances to t_{n+1} here --
 //   gas_step          the gas solver, typically every N particle steps
 //   post_step         boundary motion bookkeeping, watchdogs, analysis
@@ -19,6 +20,20 @@
 // positions in initial_integrate (velocity Verlet): forces are evaluated at
 // the time the positions belong to (a moving wall must be where the particles
 // meet it). After the clock advances, stages see t_{n+1}.
+//
+// fused_integrate: an integrator that declares it (velocity Verlet) may get
+// one call of it at the start of step n+1 in place of `integrate` at step n
+// and `initial_integrate` at step n+1: the second half kick of step n and the
+// first half kick and drift of step n+1 in one pass over the particles, with
+// the same forces, and bit for bit what the two calls give; it also zeroes
+// the forces and torques it has read (the core's clearing in pre_force then
+// clears only the per-species accelerations: the pass has the lines in
+// cache, a clearing pass would read them again). The core fuses
+// only where nothing can look at the particles in between: the integrator is
+// the only component of initial_integrate and integrate, runs every step,
+// and at step n no component is due in gas_step, post_step or output and n
+// is not the run's last step. A checkpoint, or anything else that needs the
+// state whole, first gets the pending `integrate` call.
 //
 // A component's rate `every: N` means: stages before the clock advances run
 // when the step index n is a multiple of N; stages after it run when the
@@ -41,16 +56,18 @@ enum class Stage : std::uint8_t {
   post_step,
   output,
   finish,
+  fused_integrate,  // (last: the values of the others are the plugin interface's)
 };
-inline constexpr int kStageCount = 10;
+inline constexpr int kStageCount = 11;
 
 constexpr std::uint32_t bit(Stage s) { return 1u << static_cast<unsigned>(s); }
 using StageMask = std::uint32_t;
 
 const char* stage_name(Stage s);
 inline constexpr std::array<Stage, kStageCount> kAllStages{
-    Stage::setup,     Stage::initial_integrate, Stage::pre_force, Stage::force,  Stage::post_force,
-    Stage::integrate, Stage::gas_step,          Stage::post_step, Stage::output, Stage::finish};
+    Stage::setup,      Stage::fused_integrate, Stage::initial_integrate, Stage::pre_force, Stage::force,
+    Stage::post_force, Stage::integrate,       Stage::gas_step,          Stage::post_step, Stage::output,
+    Stage::finish};
 // True for stages that run after the clock advanced within a step.
 constexpr bool after_clock(Stage s) { return s == Stage::gas_step || s == Stage::post_step || s == Stage::output; }
 std::string stage_mask_text(StageMask m);
