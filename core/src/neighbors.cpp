@@ -305,15 +305,28 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   const double* r = p.radius();
   const std::size_t max_out = max_out_of_skin(n);
   if (!u.allFinite() || max_out == 0) return true;
+  // The particles out, in ascending order: scanned in a block per thread
+  // (each keeps at most max_out + 1, enough to tell too many), joined in
+  // block order; the same list and answer as one scan in order.
+  const int nb = n >= 4096 ? blocks_wanted_ : 1;
+  check_.out_blocks.resize(static_cast<std::size_t>(nb));
+  parallel_blocks(nb, blocks_wanted_, [&](int b) {
+    std::vector<std::uint32_t>& found = check_.out_blocks[static_cast<std::size_t>(b)];
+    found.clear();
+    const auto [lo, hi] = block_range(n, nb, b);
+    for (std::size_t i = lo; i < hi && found.size() <= max_out; ++i) {
+      const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
+      if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i]))
+        found.push_back(static_cast<std::uint32_t>(i));  // out (or not finite)
+    }
+  });
   std::vector<std::uint32_t>& out = check_.out;
   out.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
-    if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i])) {  // out (or not finite)
+  for (const auto& found : check_.out_blocks)
+    for (std::uint32_t i : found) {
       if (out.size() == max_out) return true;
-      out.push_back(static_cast<std::uint32_t>(i));
+      out.push_back(i);
     }
-  }
   if (!check_.ready) {  // the build positions in cells, as the build had them
     const Grid grid(x0, r, n, skin_);
     check_.lo = grid.lo, check_.cell = grid.cell, check_.dims = grid.dims;

@@ -148,6 +148,7 @@ class NeighborList {
     double cell = 1, reach = 0;  // reach: the largest r_j + h_j
     std::array<std::int64_t, 3> dims{1, 1, 1};
     std::vector<std::uint32_t> start, items, out;
+    std::vector<std::vector<std::uint32_t>> out_blocks;  // the scan for those out, a block per thread
   };
   // (not the default itself: a request above it must count)
   static constexpr std::size_t kNoRequest = SIZE_MAX;
