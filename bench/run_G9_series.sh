@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Issue 14 item 4: the Gamma = 9 frequency series, 25 to 200 Hz in 25 Hz
+# steps, with `granflow sweep`, at half the reference width
+# (scenarios/paper/checks/scan_G9_half.yaml: 15,000 particles, 0-15 s; the
+# half width gave the reference size's classification at 55 Hz Gamma 11 and
+# 130 Hz Gamma 10, docs/validation.md). One point at a time on all cores
+# (THREADS=N: on N threads), on an otherwise idle machine: about 1.1e11
+# particle-steps a point, 1.7 hours at 1.8e7 particle-steps/s on 2 threads,
+# about 14 hours for the eight.
+# Longer than a sitting, so: run again to continue (an unfinished point goes
+# on from its last checkpoint in $OUT, default runs/scan_G9_half), and each
+# finished point's small files go to docs/validation/results/scan_G9_half/
+# (KEEP=DIR to change; `sweep --keep`): commit them, and a clone on another
+# machine counts those points done and runs the rest. The phase diagram
+# (Gamma against f, a marker per outcome) is $OUT/phase_diagram.svg, copied
+# to the kept folder; tools/render.py phase draws it as a PNG.
+#   bash bench/run_G9_series.sh
+#   THREADS=2 bash bench/run_G9_series.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=${OUT:-$root/runs/scan_G9_half}
+keep=${KEEP:-$root/docs/validation/results/scan_G9_half}
+targs=()
+if [ -n "${THREADS:-}" ]; then targs=(--threads "$THREADS"); fi
+gf="${GRANFLOW_BUILD_DIR:-$root/build}/bin/granflow"
+[ -x "$gf" ] || bash "$root/tools/build.sh" >/dev/null
+exec "$gf" sweep "$root/scenarios/paper/checks/scan_G9_half.yaml" \
+  --vary components.box.frequency=25,50,75,100,125,150,175,200 --jobs 1 "${targs[@]}" \
+  --output "$out" --keep "$keep"
