@@ -18,7 +18,11 @@
 # Each is a `granflow sweep` of one point (linked keys), so running the script
 # again continues an unfinished check from its checkpoint and keeps the
 # finished ones; CHECKS picks some. One check at a time, on all cores
-# (THREADS=N: on N threads): run it on an otherwise idle machine. Cost at
+# (THREADS=N: on N threads): run it on an otherwise idle machine; or two
+# at once, one thread each: on a 2-core machine each kept its 1-thread
+# rate (2026-12-23: beetstra and di_felice together, 4,300 s each), about
+# 1.2x the work an hour of one at a time on two threads (which give 1.68x
+# one, docs/performance.md). Cost at
 # 1.8e7 particle-steps/s on 2 threads (docs/validation.md row 9): about
 # 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 11 in all.
 # Results: $OUT/<check>/sweep.csv (outcome, mixing index, time to form), and
@@ -28,6 +32,7 @@
 # commit them, and a clone on another machine counts that check done.
 #   bash bench/run_130Hz_checks.sh
 #   CHECKS="grid_coarse box_tall" bash bench/run_130Hz_checks.sh
+#   CHECKS=box_tall THREADS=1 bash bench/run_130Hz_checks.sh & CHECKS=time_step THREADS=1 bash bench/run_130Hz_checks.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$root/runs/checks_130Hz}

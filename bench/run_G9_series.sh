@@ -6,7 +6,10 @@
 # 130 Hz Gamma 10, docs/validation.md). One point at a time on all cores
 # (THREADS=N: on N threads), on an otherwise idle machine: about 1.1e11
 # particle-steps a point, 1.7 hours at 1.8e7 particle-steps/s on 2 threads,
-# about 14 hours for the eight.
+# about 14 hours for the eight. JOBS=2 THREADS=1: two points at once, one
+# thread each, each at its 1-thread rate: about 1.2x the work an hour of
+# one point on two threads (which give 1.68x one at 130 Hz,
+# docs/performance.md), but each point takes longer (about 2.5 hours).
 # Longer than a sitting, so: run again to continue (an unfinished point goes
 # on from its last checkpoint in $OUT, default runs/scan_G9_half), and each
 # finished point's small files go to docs/validation/results/scan_G9_half/
@@ -16,6 +19,7 @@
 # to the kept folder; tools/render.py phase draws it as a PNG.
 #   bash bench/run_G9_series.sh
 #   THREADS=2 bash bench/run_G9_series.sh
+#   JOBS=2 THREADS=1 bash bench/run_G9_series.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$root/runs/scan_G9_half}
@@ -25,5 +29,5 @@ if [ -n "${THREADS:-}" ]; then targs=(--threads "$THREADS"); fi
 gf="${GRANFLOW_BUILD_DIR:-$root/build}/bin/granflow"
 [ -x "$gf" ] || bash "$root/tools/build.sh" >/dev/null
 exec "$gf" sweep "$root/scenarios/paper/checks/scan_G9_half.yaml" \
-  --vary components.box.frequency=25,50,75,100,125,150,175,200 --jobs 1 "${targs[@]}" \
+  --vary components.box.frequency=25,50,75,100,125,150,175,200 --jobs "${JOBS:-1}" "${targs[@]}" \
   --output "$out" --keep "$keep"
