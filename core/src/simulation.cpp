@@ -65,12 +65,10 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
     constexpr StageMask kSplit = bit(Stage::initial_integrate) | bit(Stage::integrate);
     constexpr StageMask kFusable = kSplit | bit(Stage::fused_integrate);
     int in_split = 0;
-    for (const auto& e : scheduler_.entries()) {
-      if (!(e.stages & kSplit)) continue;
-      ++in_split;
-      can_fuse_kicks_ = (e.stages & kFusable) == kFusable && e.every == 1;
-    }
-    can_fuse_kicks_ = can_fuse_kicks_ && in_split == 1;
+    bool fusable = false;  // (of the one entry in those stages, when there is one)
+    for (const auto& e : scheduler_.entries())
+      if (e.stages & kSplit) ++in_split, fusable = (e.stages & kFusable) == kFusable && e.every == 1;
+    can_fuse_kicks_ = in_split == 1 && fusable;
   }
   time_ = settings_.start_time;
   check_resources(scenario, families);
