@@ -121,6 +121,10 @@ add_test(NAME layers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/layers_test.py $<TARGET_FILE:granflow>
                  ${CMAKE_SOURCE_DIR}/tools/layers.py)
 set_tests_properties(layers PROPERTIES LABELS tools TIMEOUT 120)
+add_test(NAME drag_factor
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/drag_factor_test.py $<TARGET_FILE:granflow>
+                 ${CMAKE_SOURCE_DIR}/tools/drag_factor.py)
+set_tests_properties(drag_factor PROPERTIES LABELS tools TIMEOUT 120)
 add_test(NAME cycle_report
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/cycle_report_test.py
                  ${CMAKE_SOURCE_DIR}/tools/cycle_report.py)

@@ -15,7 +15,9 @@
 //                           rows in ascending id: row k is the same particle in every snapshot
 //                           (the state reorders particles for speed; the file does not)
 //   /grid/                  only when the state has gas fields: attributes origin, spacing [m],
-//                           cells (nx, ny, nz), dimensions (2 or 3)
+//                           cells (nx, ny, nz), dimensions (2 or 3); with a gas solver,
+//                           gas_viscosity [Pa s] (mu_g of the closures' F_d = 3 pi mu_g d F (u - v),
+//                           so that a script turns drag_coefficient into F: tools/drag_factor.py)
 //     NNNNNN/<field>        per snapshot, float64 [nz][ny][nx] (or [nz][ny][nx][c]); time, step
 //   /series/time, step      one row per call (extendible): the writer's time and step
 //   /series/<instance>/<quantity>
@@ -493,6 +495,7 @@ class Hdf5Writer final : public Component {
       attr_ints(grid_group_, "cells", cells, 3);
       attr_int(grid_group_, "dimensions", g.dimensions);
       attr_string(grid_group_, "layout", "C order [nz][ny][nx] (x fastest), then components; cell-centred");
+      if (ctx.state.gas.active) attr_double(grid_group_, "gas_viscosity", ctx.state.gas.viscosity);
     }
     flush(false);
   }
