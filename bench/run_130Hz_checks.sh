@@ -15,6 +15,9 @@
 #   beetstra, di_felice   another drag closure in place of Ergun / Wen-Yu
 #   box_tall    the lid at 59.4 mm instead of 39.6 mm, the gas grid grown to
 #               188 cells of the same height
+#   seed        the same scene from another random mixed bed (seed 2009 for
+#               2008): the control, how far the layers of two runs differ
+#               when only the chance of the initial bed does
 # Each is a `granflow sweep` of one point (linked keys), so running the script
 # again continues an unfinished check from its checkpoint and keeps the
 # finished ones; CHECKS picks some. One check at a time, on all cores
@@ -24,7 +27,7 @@
 # 1.2x the work an hour of one at a time on two threads (which give 1.68x
 # one, docs/performance.md). Cost at
 # 1.8e7 particle-steps/s on 2 threads (docs/validation.md row 9): about
-# 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 11 in all.
+# 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 12 in all.
 # Results: $OUT/<check>/sweep.csv (outcome, mixing index, time to form), and
 # for the layers: python3 tools/layers.py $OUT/<check>/<point> --from 8 --to 10
 # A finished check's small files (sweep --keep) also go to
@@ -37,7 +40,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$root/runs/checks_130Hz}
 keep=${KEEP:-$root/docs/validation/results/checks_130Hz}
-checks=${CHECKS:-grid_coarse box_tall beetstra di_felice time_step grid_fine stiffness}
+checks=${CHECKS:-grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness}
 targs=()
 if [ -n "${THREADS:-}" ]; then targs=(--threads "$THREADS"); fi
 gf="${GRANFLOW_BUILD_DIR:-$root/build}/bin/granflow"
@@ -58,7 +61,8 @@ vary_for() {
     beetstra) echo "components.drag.type=beetstra" ;;
     di_felice) echo "components.drag.type=di_felice" ;;
     box_tall) echo "components.box.hi,components.gas.hi,components.gas.cells=[4.125 mm, 0.65 mm, 59.4 mm]:[4.125 mm, 0.65 mm, 60.72 mm]:[12, 1, 188]" ;;
-    *) echo "bench/run_130Hz_checks.sh: no check '$1' (grid_coarse box_tall beetstra di_felice time_step grid_fine stiffness)" >&2
+    seed) echo "simulation.seed=2009" ;;
+    *) echo "bench/run_130Hz_checks.sh: no check '$1' (grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness)" >&2
        return 1 ;;
   esac
 }
