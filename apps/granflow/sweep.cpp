@@ -623,6 +623,17 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::chrono::steady_clock::time_point start;
   };
   std::map<pid_t, Running> running;
+  // The table in DIR and, with --keep, in KEEP (made here when no point has
+  // finished yet: a sweep stopped or failed before one did still keeps it).
+  auto save_csv = [&]() {
+    write_csv(out / "sweep.csv", axes, points);
+    if (keep.empty()) return;
+    fs::create_directories(keep);
+    copy_whole(out / "sweep.csv", keep / "sweep.csv");
+  };
+  auto keep_point = [&](const Point& p) {
+    if (!keep.empty()) copy_point(out, keep, p.name);
+  };
   std::size_t next = 0, finished = already;
   bool any_failed = false;
   auto start_one = [&](std::size_t k) {
@@ -680,7 +691,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
       Point& p = points[r.point];
       if (WIFEXITED(ws) && WEXITSTATUS(ws) == 0 && read_results(out / p.name, p)) {  // it had just finished
         p.status = "done";
-        if (!keep.empty()) copy_point(out, keep, p.name);
+        keep_point(p);
         continue;
       }
       p.status = "stopped (signal " + std::to_string(sig) + ")";
@@ -690,8 +701,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
           << "is run again\n";
     }
     for (int s : stop_signals) std::signal(s, SIG_DFL);
-    write_csv(out / "sweep.csv", axes, points);
-    if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
+    save_csv();
     std::cout << "sweep: stopped by signal " << sig << "; " << stopped
               << " run(s) stopped; run the sweep again to continue\n"
               << std::flush;
@@ -723,7 +733,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::cout << "sweep: [" << finished << "/" << points.size() << "] " << p.name << ": ";
     if (ok) {
       p.status = "done";
-      if (!keep.empty()) copy_point(out, keep, p.name);
+      keep_point(p);
       std::cout << (p.outcome.empty() ? std::string("finished") : p.outcome);
       if (!p.final_state_time.empty()) std::cout << " since t = " << p.final_state_time << " s";
       if (!p.mixing_index.empty()) std::cout << ", mixing index " << p.mixing_index;
@@ -736,10 +746,9 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
       std::cout << p.status << "; see " << (out / "logs" / (p.name + ".log")).string();
     }
     std::cout << "\n" << std::flush;
-    write_csv(out / "sweep.csv", axes, points);
-    if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
+    save_csv();
   }
-  if (!keep.empty()) copy_whole(out / "sweep.csv", keep / "sweep.csv");
+  save_csv();  // (also when every point was done before)
 
   for (int sig : stop_signals) std::signal(sig, SIG_DFL);
   std::cout << "sweep: results in " << (out / "sweep.csv").string() << "\n";

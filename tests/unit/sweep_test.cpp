@@ -257,21 +257,23 @@ TEST(Sweep, KeptPointsGoOnInAnotherFolderWithoutRunningAgain) {
 // --foreground`, as `kill PID` or a batch system sends it) stops its runs
 // with the same signal and waits
 // for them: no run goes on writing into the folder unwatched, where a later
-// sweep would start a second one. sweep.csv says which point was stopped.
+// sweep would start a second one. sweep.csv says which point was stopped,
+// in the --keep folder too, made then although no point had finished.
 TEST(Sweep, AStopSignalStopsItsRunsToo) {
   TempDir d;
   std::string scene = kShaken;
   scene.replace(scene.find("end_time: 0.002 s"), 17, "end_time: 0.5 s");  // (many seconds)
   std::ofstream(d.path() / "bed.yaml") << scene;
-  const std::string cmd = "cd '" + d.path().string() +
-                          "' && GRANFLOW_CONFIG=/nonexistent timeout --foreground -s TERM 2 '" + GRANFLOW_EXE +
-                          "' sweep bed.yaml --output sw --vary components.box.frequency=50 --threads 1 > out 2> err";
+  const std::string cmd =
+      "cd '" + d.path().string() + "' && GRANFLOW_CONFIG=/nonexistent timeout --foreground -s TERM 2 '" + GRANFLOW_EXE +
+      "' sweep bed.yaml --output sw --keep kept --vary components.box.frequency=50 --threads 1 > out 2> err";
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 124);  // timeout sent its signal
   const std::string out = gftest::read_file(d.path() / "out");
   EXPECT_NE(out.find("sweep: started 0_frequency=50"), std::string::npos) << out;
   EXPECT_NE(out.find("sweep: stopped by signal 15; 1 run(s) stopped"), std::string::npos) << out;
+  EXPECT_EQ(gftest::read_file(d.path() / "err"), "");
   // No process left working in this test's folder (the runs' paths are relative to it).
   int left = 0;
   for (const auto& e : fs::directory_iterator("/proc")) {
@@ -284,6 +286,8 @@ TEST(Sweep, AStopSignalStopsItsRunsToo) {
   const auto rows = csv_rows(d.path() / "sw/sweep.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1][2], "stopped (signal 15)");  // (point, frequency, status, ...)
+  EXPECT_EQ(csv_rows(d.path() / "kept/sweep.csv"), rows);
+  EXPECT_FALSE(fs::exists(d.path() / "kept" / rows[1].back()));  // (an unfinished point is not kept)
   EXPECT_NE(gftest::read_file(d.path() / "sw/logs" / (rows[1].back() + ".log")).find("stopped by signal 15"),
             std::string::npos);
 }
