@@ -26,18 +26,18 @@ species: {{glass: {{density: 2525}}}}
 components:
   box: {{type: box, lo: [0, 0, 0], hi: [4 mm, 2 mm, 2 mm]}}
   p: {{type: particle_list, particles: [{particles}]}}
-  gas: {{type: compressible_gas, every: 1, lo: [0, 0, 0], hi: [4 mm, 2 mm, 2 mm], cells: [2, 1, 1]{gas}}}
+  gas: {{type: compressible_gas, every: 1, lo: [0, 0, 0], hi: [4 mm, 2 mm, 2 mm], cells: [2, 1, 1]}}
   drag: {{type: {drag}}}
   h5: {{type: hdf5, every: 50}}
   integrator: {{type: velocity_verlet}}
 """
 
 
-def run(tmp, name, drag, gas=""):
+def run(tmp, name, drag):
     out = os.path.join(tmp, name)
     scene = os.path.join(tmp, name + ".yaml")
     with open(scene, "w") as fh:
-        fh.write(SCENE.format(out=out, particles=PARTICLES, drag=drag, gas=gas))
+        fh.write(SCENE.format(out=out, particles=PARTICLES, drag=drag))
     p = subprocess.run([exe, "run", "--quiet", scene], capture_output=True, text=True)
     check(p.returncode == 0, f"the {name} run works: " + p.stderr.strip())
     return out
@@ -73,7 +73,7 @@ with tempfile.TemporaryDirectory() as tmp:
     want = (RADII[0] * F[0] + RADII[1] * F[1]) / sum(RADII)
     check(got is not None and abs(got[0] - want) < 2e-3,
           f"Ergun / Wen-Yu at rest: F {F[0]:.4f} and {F[1]:.4f}, diameter-weighted {want:.4f}")
-    # The viscosity comes from the scene: a wrong one given scales F by its ratio.
+    # The viscosity comes from the file (the scene gives none); one given instead scales F by its ratio.
     got = factor(tool_run(stokes, "--viscosity", "3.6e-5").stdout)
     check(got is not None and abs(got[0] - 0.5) < 1e-9, "--viscosity overrides the scene's (twice mu: F halves)")
     p = tool_run(stokes, "--from", "5")
