@@ -462,24 +462,46 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     const std::uint32_t* items = cell_items_.data();
     const std::uint32_t* start = cell_start_.data();
     const auto [lo, hi] = block_range(n, nb, b);  // item positions (cell order)
+    // The forward cells' items of the current cell, as ranges of item
+    // positions in ascending order, a range joined to the one before it
+    // where it starts at that one's end: with the innermost axis numbered
+    // fastest, a row of three neighbour cells is one range, so a particle
+    // searches about five ranges instead of up to fourteen (each a short
+    // loop whose exit is mispredicted). The same candidates in the same
+    // order, so the same list. Computed once per cell, not per particle.
     std::array<std::pair<std::uint32_t, std::uint32_t>, 14> ranges;
+    std::array<std::pair<std::uint32_t, std::uint32_t>, 13> cell_ranges;
+    std::size_t n_cell_ranges = 0, cell_candidates = 0;
+    std::uint32_t ranges_cell = UINT32_MAX;
+    auto join = [](auto& list, std::size_t& count, std::uint32_t begin, std::uint32_t end) {
+      if (count > 0 && list[count - 1].second == begin)
+        list[count - 1].second = end;
+      else
+        list[count++] = {begin, end};
+    };
     for (std::size_t a = lo; a < hi; ++a) {
       const std::uint32_t i = items[a];
       if (fast[i]) continue;  // add_fast_pairs finds its pairs
       const Vec3 xi = x[i];
       const double ri = r[i] + skin;
-      // The item ranges to search: the rest of i's own cell, then the forward cells.
       const std::uint32_t c = cell_of[i];
-      std::size_t nr = 0, candidates = 0;
-      ranges[nr++] = {static_cast<std::uint32_t>(a) + 1, start[c + 1]};
-      const std::int64_t cx = grid.coord_of_cell(c, 0), cy = grid.coord_of_cell(c, 1), cz = grid.coord_of_cell(c, 2);
-      for (const auto& o : forward) {
-        const std::int64_t X = cx + o[0], Y = cy + o[1], Z = cz + o[2];
-        if (X < 0 || X >= dims[0] || Y < 0 || Y >= dims[1] || Z < 0 || Z >= dims[2]) continue;
-        const auto q = static_cast<std::size_t>(grid.index(X, Y, Z));
-        if (start[q + 1] > start[q]) ranges[nr++] = {start[q], start[q + 1]};
+      if (c != ranges_cell) {
+        ranges_cell = c;
+        n_cell_ranges = cell_candidates = 0;
+        const std::int64_t cx = grid.coord_of_cell(c, 0), cy = grid.coord_of_cell(c, 1), cz = grid.coord_of_cell(c, 2);
+        for (const auto& o : forward) {
+          const std::int64_t X = cx + o[0], Y = cy + o[1], Z = cz + o[2];
+          if (X < 0 || X >= dims[0] || Y < 0 || Y >= dims[1] || Z < 0 || Z >= dims[2]) continue;
+          const auto q = static_cast<std::size_t>(grid.index(X, Y, Z));
+          if (start[q + 1] > start[q]) join(cell_ranges, n_cell_ranges, start[q], start[q + 1]);
+          cell_candidates += start[q + 1] - start[q];
+        }
       }
-      for (std::size_t k = 0; k < nr; ++k) candidates += ranges[k].second - ranges[k].first;
+      // The item ranges to search: the rest of i's own cell, then the forward cells.
+      std::size_t nr = 0;
+      ranges[nr++] = {static_cast<std::uint32_t>(a) + 1, start[c + 1]};
+      for (std::size_t k = 0; k < n_cell_ranges; ++k) join(ranges, nr, cell_ranges[k].first, cell_ranges[k].second);
+      const std::size_t candidates = start[c + 1] - (a + 1) + cell_candidates;
       if (ls.size() < found + candidates) ls.resize((found + candidates) * 5 / 4 + 1024);
       std::uint32_t* out = ls.data();
       const std::size_t first_found = found;
