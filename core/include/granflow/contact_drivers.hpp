@@ -312,20 +312,49 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
   parallel_blocks(nb, threads, [&](int ib) {
     auto& sc = scratch.wall_blocks[static_cast<std::size_t>(ib)];
     const auto [lo, hi] = block_range(n, nb, ib);
-    // 1a. A bit per wall touched, a wall at a time over the block's particles
-    // (vectorised; locals, not captures, inside the loop).
+    // 1a. A bit per wall touched, a wall at a time over tiles of the block's
+    // particles (vectorised; locals, not captures, inside the loops). A
+    // wall is skipped for a tile whose bounding box lies further from it
+    // than the tile's largest radius: particles sorted by cell make a tile
+    // a small region, so most tiles are near one or two of a box's six
+    // walls, and the scan was instruction bound (6 walls x every particle
+    // at every step: 60% of the walls' time in a shaken bed). The skip is
+    // conservative (a margin of a millionth of the tile's size for
+    // rounding; a box that is not finite skips nothing), so the bits are
+    // the same as the full scan's.
+    constexpr std::size_t kTile = 64;
     const std::size_t count = hi - lo;
     sc.now.assign(count, 0);
     std::uint64_t* now = sc.now.data();
     const double* xd = reinterpret_cast<const double*>(x) + 3 * lo;
     const double* rd = r + lo;
-    for (std::size_t k = 0; k < nw; ++k) {
-      const double px = walls[k].point.x(), py = walls[k].point.y(), pz = walls[k].point.z();
-      const double nx = walls[k].normal.x(), ny = walls[k].normal.y(), nz = walls[k].normal.z();
+    for (std::size_t t0 = 0; t0 < count; t0 += kTile) {
+      const std::size_t t1 = std::min(count, t0 + kTile);
+      double l0 = INFINITY, l1 = INFINITY, l2 = INFINITY, u0 = -INFINITY, u1 = -INFINITY, u2 = -INFINITY, rmax = 0;
+      // (a < b ? a : b, the machine's min: std::min's NaN order costs two
+      // compares and a blend. A NaN coordinate is left out of the box; its
+      // particle touches no wall in the scan either.)
+#pragma omp simd reduction(min : l0, l1, l2) reduction(max : u0, u1, u2, rmax)
+      for (std::size_t q = t0; q < t1; ++q) {
+        const double a = xd[3 * q], b = xd[3 * q + 1], c = xd[3 * q + 2];
+        l0 = a < l0 ? a : l0, l1 = b < l1 ? b : l1, l2 = c < l2 ? c : l2;
+        u0 = a > u0 ? a : u0, u1 = b > u1 ? b : u1, u2 = c > u2 ? c : u2;
+        rmax = rd[q] > rmax ? rd[q] : rmax;
+      }
+      const double c0 = 0.5 * (l0 + u0), c1 = 0.5 * (l1 + u1), c2 = 0.5 * (l2 + u2);
+      const double e0 = 0.5 * (u0 - l0), e1 = 0.5 * (u1 - l1), e2 = 0.5 * (u2 - l2);
+      const double margin = rmax + 1e-6 * (rmax + e0 + e1 + e2 + std::abs(c0) + std::abs(c1) + std::abs(c2));
+      for (std::size_t k = 0; k < nw; ++k) {
+        const double px = walls[k].point.x(), py = walls[k].point.y(), pz = walls[k].point.z();
+        const double nx = walls[k].normal.x(), ny = walls[k].normal.y(), nz = walls[k].normal.z();
+        const double nearest = (c0 - px) * nx + (c1 - py) * ny + (c2 - pz) * nz -
+                               (e0 * std::abs(nx) + e1 * std::abs(ny) + e2 * std::abs(nz));
+        if (nearest > margin) continue;  // (false when not finite: the tile is scanned)
 #pragma omp simd
-      for (std::size_t q = 0; q < count; ++q) {
-        const double d = (xd[3 * q] - px) * nx + (xd[3 * q + 1] - py) * ny + (xd[3 * q + 2] - pz) * nz;
-        now[q] |= std::uint64_t{rd[q] > d} << k;
+        for (std::size_t q = t0; q < t1; ++q) {
+          const double d = (xd[3 * q] - px) * nx + (xd[3 * q + 1] - py) * ny + (xd[3 * q + 2] - pz) * nz;
+          now[q] |= std::uint64_t{rd[q] > d} << k;
+        }
       }
     }
     // 1b. Contacts that ended drop their history; the touching ones are listed.
