@@ -184,7 +184,9 @@ struct Extent {
   double slow = 0;                                                                           // their count
 };
 // Maxima, minima and a count of ones: exact in any order, so `omp simd` may
-// reorder them.
+// reorder them. Written as value selects, the machine's min and max (std::min
+// and std::max, which pick by reference, vectorised as two compares and a
+// blend each); the same picks, NaN included: max(m, e) = m < e ? e : m.
 Extent displacement_extent(const double* __restrict x, const double* __restrict x0, const double* __restrict h,
                            double h0, std::size_t lo, std::size_t hi) {
   double m = -INFINITY, l0 = INFINITY, l1 = INFINITY, l2 = INFINITY, u0 = -INFINITY, u1 = -INFINITY, u2 = -INFINITY;
@@ -192,12 +194,13 @@ Extent displacement_extent(const double* __restrict x, const double* __restrict 
 #pragma omp simd reduction(max : m, u0, u1, u2) reduction(min : l0, l1, l2) reduction(+ : count)
   for (std::size_t i = lo; i < hi; ++i) {
     const double d0 = x[3 * i] - x0[3 * i], d1 = x[3 * i + 1] - x0[3 * i + 1], d2 = x[3 * i + 2] - x0[3 * i + 2];
-    m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+    const double e = d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i];
+    m = m < e ? e : m;
     const bool slow = h[i] <= h0;
-    l0 = std::min(l0, slow ? d0 : INFINITY), l1 = std::min(l1, slow ? d1 : INFINITY),
-    l2 = std::min(l2, slow ? d2 : INFINITY);
-    u0 = std::max(u0, slow ? d0 : -INFINITY), u1 = std::max(u1, slow ? d1 : -INFINITY),
-    u2 = std::max(u2, slow ? d2 : -INFINITY);
+    const double a0 = slow ? d0 : INFINITY, a1 = slow ? d1 : INFINITY, a2 = slow ? d2 : INFINITY;
+    const double b0 = slow ? d0 : -INFINITY, b1 = slow ? d1 : -INFINITY, b2 = slow ? d2 : -INFINITY;
+    l0 = a0 < l0 ? a0 : l0, l1 = a1 < l1 ? a1 : l1, l2 = a2 < l2 ? a2 : l2;
+    u0 = u0 < b0 ? b0 : u0, u1 = u1 < b1 ? b1 : u1, u2 = u2 < b2 ? b2 : u2;
     count += slow ? 1.0 : 0.0;
   }
   return {m, {l0, l1, l2}, {u0, u1, u2}, count};
@@ -211,9 +214,28 @@ double excess_around(const double* __restrict x, const double* __restrict x0, co
   for (std::size_t i = lo; i < hi; ++i) {
     const double d0 = x[3 * i] - x0[3 * i] - c0, d1 = x[3 * i + 1] - x0[3 * i + 1] - c1,
                  d2 = x[3 * i + 2] - x0[3 * i + 2] - c2;
-    m = std::max(m, d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i]);
+    const double e = d0 * d0 + d1 * d1 + d2 * d2 - h[i] * h[i];
+    m = m < e ? e : m;
   }
   return m;
+}
+// Whether any particle of [lo, hi) may be out of its half-skin around u,
+// |dx_i - u| > h_i, or is not finite: a test with a margin of a billionth of
+// h_i^2, far above rounding, so that a range it clears holds none that the
+// exact test (unlisted_contact) would call out, whatever the compiler
+// contracted into multiply-adds in either loop.
+bool any_possibly_out(const double* __restrict x, const double* __restrict x0, const double* __restrict h,
+                      const double u[3], std::size_t lo, std::size_t hi) {
+  const double u0 = u[0], u1 = u[1], u2 = u[2];
+  double any = 0;
+#pragma omp simd reduction(max : any)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double d0 = x[3 * i] - x0[3 * i] - u0, d1 = x[3 * i + 1] - x0[3 * i + 1] - u1,
+                 d2 = x[3 * i + 2] - x0[3 * i + 2] - u2;
+    const double e = d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i] * (1 - 1e-9) ? 0.0 : 1.0;  // NaN: 1
+    any = any < e ? e : any;
+  }
+  return any > 0;
 }
 // The sum of the slow dx_i, in order (not reordered: it is not exact).
 std::array<double, 3> slow_displacement_sum(const double* x, const double* x0, const double* h, double h0,
@@ -310,14 +332,24 @@ bool NeighborList::unlisted_contact(const ParticleArrays& p, const Vec3& u) cons
   // block order; the same list and answer as one scan in order.
   const int nb = n >= 4096 ? blocks_wanted_ : 1;
   check_.out_blocks.resize(static_cast<std::size_t>(nb));
+  // Most chunks of 256 hold none: a vectorised test clears them, and only
+  // the others are scanned with the exact test.
+  const auto* xd = reinterpret_cast<const double*>(x);
+  const auto* x0d = reinterpret_cast<const double*>(x0);
+  const double ud[3] = {u[0], u[1], u[2]};
   parallel_blocks(nb, blocks_wanted_, [&](int b) {
     std::vector<std::uint32_t>& found = check_.out_blocks[static_cast<std::size_t>(b)];
     found.clear();
     const auto [lo, hi] = block_range(n, nb, b);
-    for (std::size_t i = lo; i < hi && found.size() <= max_out; ++i) {
-      const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
-      if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i]))
-        found.push_back(static_cast<std::uint32_t>(i));  // out (or not finite)
+    constexpr std::size_t kChunk = 256;
+    for (std::size_t c0 = lo; c0 < hi && found.size() <= max_out; c0 += kChunk) {
+      const std::size_t c1 = std::min(hi, c0 + kChunk);
+      if (!any_possibly_out(xd, x0d, h, ud, c0, c1)) continue;
+      for (std::size_t i = c0; i < c1 && found.size() <= max_out; ++i) {
+        const double d0 = x[i][0] - x0[i][0] - u[0], d1 = x[i][1] - x0[i][1] - u[1], d2 = x[i][2] - x0[i][2] - u[2];
+        if (!(d0 * d0 + d1 * d1 + d2 * d2 <= h[i] * h[i]))
+          found.push_back(static_cast<std::uint32_t>(i));  // out (or not finite)
+      }
     }
   });
   std::vector<std::uint32_t>& out = check_.out;
