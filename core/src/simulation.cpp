@@ -60,10 +60,11 @@ Simulation::Simulation(const Scenario& scenario, const ResolvedScenario& r, RunO
     if (c.info->family == Family::integrator && (c.info->stages & bit(Stage::initial_integrate)))
       positions_lead_ = true;
   }
-  // Fused kicks need the integrator alone in its two stages, every step.
+  // Fused passes need the integrator alone in its stages (integrate, and
+  // initial_integrate where it has one), declaring fused_integrate, every step.
   {
     constexpr StageMask kSplit = bit(Stage::initial_integrate) | bit(Stage::integrate);
-    constexpr StageMask kFusable = kSplit | bit(Stage::fused_integrate);
+    constexpr StageMask kFusable = bit(Stage::integrate) | bit(Stage::fused_integrate);
     int in_split = 0;
     bool fusable = false;  // (of the one entry in those stages, when there is one)
     for (const auto& e : scheduler_.entries())

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -204,38 +205,51 @@ TEST_P(Restart, KilledWhileWritingACheckpointThenRestartedIsBitIdentical) {
   EXPECT_EQ(xmf, gftest::read_file(a / "particles.xmf"));
 }
 
-// Fused kicks (granflow/stages.hpp): where velocity Verlet's second half
-// kick waits for the next step's fused pass, the result is the two passes'
-// bit for bit. A checkpoint makes the core apply a waiting kick on its own
-// (the separate pass), so a run with a checkpoint every 7 steps (most of them
-// between this scene's outputs, which come every 5) takes the separate path
-// where the other takes the fused one; their end states must be equal.
+// Fused passes (granflow/stages.hpp): where velocity Verlet's second half
+// kick, or symplectic Euler's whole pass, waits for the next step's fused
+// pass, the result is the separate passes' bit for bit. A checkpoint makes
+// the core apply a waiting pass on its own (the separate pass), so a run with
+// a checkpoint every 7 steps (most of them between this scene's outputs,
+// which come every 5) takes the separate path where the other takes the
+// fused one; their end states must be equal.
 TEST_P(Restart, FusedKicksGiveTheSeparatePassesBits) {
   const int threads = GetParam();
-  TempDir d;
-  std::string text = scene(threads);
-  const std::string every300 = "checkpoint: {every: 300, keep: 2}";
-  std::string often = text, rare = text;
-  often.replace(often.find(every300), every300.size(), "checkpoint: {every: 7, keep: 1, at_end: true}");
-  rare.replace(rare.find(every300), every300.size(), "checkpoint: {every: 1200, keep: 1}");
-  const fs::path fo = d.write("often.yaml", often), fr = d.write("rare.yaml", rare);
-  const fs::path a = d.path() / "often", b = d.path() / "rare";
-  CliResult ra = run_cli("run --quiet " + q(fo) + " --output " + q(a));
-  ASSERT_EQ(ra.status, 0) << ra.err;
-  CliResult rb = run_cli("run --quiet " + q(fr) + " --output " + q(b));
-  ASSERT_EQ(rb.status, 0) << rb.err;
-  // The fused pass ran: at 4 of every 5 steps in both runs.
-  const std::string timing = gftest::read_file(b / "timing.txt");
-  EXPECT_NE(timing.find("velocity_verlet      fused_integrate           960"), std::string::npos) << timing;
-  const auto end_a = granflow::read_checkpoint_file((a / ckpt(1200)).string());
-  const auto end_b = granflow::read_checkpoint_file((b / ckpt(1200)).string());
-  expect_same_particles(end_a, end_b);
-  EXPECT_EQ(gftest::read_file(a / "series.csv"), gftest::read_file(b / "series.csv"));
-  const auto h5a = h5_datasets(a / "particles.h5"), h5b = h5_datasets(b / "particles.h5");
-  EXPECT_EQ(h5a.size(), h5b.size());
-  for (const auto& [path, v] : h5a) {
-    ASSERT_TRUE(h5b.count(path)) << path;
-    EXPECT_TRUE(same_bits(v, h5b.at(path))) << path;
+  for (const std::string integrator : {"velocity_verlet", "symplectic_euler"}) {
+    SCOPED_TRACE(integrator);
+    TempDir d;
+    std::string text = scene(threads);
+    const std::string every300 = "checkpoint: {every: 300, keep: 2}", vv = "integrator: {type: velocity_verlet}";
+    text.replace(text.find(vv), vv.size(), "integrator: {type: " + integrator + "}");
+    std::string often = text, rare = text;
+    often.replace(often.find(every300), every300.size(), "checkpoint: {every: 7, keep: 1, at_end: true}");
+    rare.replace(rare.find(every300), every300.size(), "checkpoint: {every: 1200, keep: 1}");
+    const fs::path fo = d.write("often.yaml", often), fr = d.write("rare.yaml", rare);
+    const fs::path a = d.path() / "often", b = d.path() / "rare";
+    CliResult ra = run_cli("run --quiet " + q(fo) + " --output " + q(a));
+    ASSERT_EQ(ra.status, 0) << ra.err;
+    CliResult rb = run_cli("run --quiet " + q(fr) + " --output " + q(b));
+    ASSERT_EQ(rb.status, 0) << rb.err;
+    // The fused pass ran: at 4 of every 5 steps in both runs.
+    const std::string timing = gftest::read_file(b / "timing.txt");
+    std::istringstream rows(timing);
+    bool fused = false;
+    for (std::string row; std::getline(rows, row);) {
+      std::istringstream cells(row);
+      std::string name, type, stage, calls;
+      cells >> name >> type >> stage >> calls;
+      fused = fused || (type == integrator && stage == "fused_integrate" && calls == "960");
+    }
+    EXPECT_TRUE(fused) << timing;
+    const auto end_a = granflow::read_checkpoint_file((a / ckpt(1200)).string());
+    const auto end_b = granflow::read_checkpoint_file((b / ckpt(1200)).string());
+    expect_same_particles(end_a, end_b);
+    EXPECT_EQ(gftest::read_file(a / "series.csv"), gftest::read_file(b / "series.csv"));
+    const auto h5a = h5_datasets(a / "particles.h5"), h5b = h5_datasets(b / "particles.h5");
+    EXPECT_EQ(h5a.size(), h5b.size());
+    for (const auto& [path, v] : h5a) {
+      ASSERT_TRUE(h5b.count(path)) << path;
+      EXPECT_TRUE(same_bits(v, h5b.at(path))) << path;
+    }
   }
 }
 

@@ -21,19 +21,20 @@
 // the time the positions belong to (a moving wall must be where the particles
 // meet it). After the clock advances, stages see t_{n+1}.
 //
-// fused_integrate: an integrator that declares it (velocity Verlet) may get
-// one call of it at the start of step n+1 in place of `integrate` at step n
-// and `initial_integrate` at step n+1: the second half kick of step n and the
-// first half kick and drift of step n+1 in one pass over the particles, with
-// the same forces, and bit for bit what the two calls give; it also zeroes
-// the forces and torques it has read (the core's clearing in pre_force then
-// clears only the per-species accelerations: the pass has the lines in
-// cache, a clearing pass would read them again). The core fuses
-// only where nothing can look at the particles in between: the integrator is
-// the only component of initial_integrate and integrate, runs every step,
-// and at step n no component is due in gas_step, post_step or output and n
-// is not the run's last step. A checkpoint, or anything else that needs the
-// state whole, first gets the pending `integrate` call.
+// fused_integrate: an integrator that declares it may get one call of it at
+// the start of step n+1 in place of `integrate` at step n and
+// `initial_integrate` at step n+1 (where it has one): velocity Verlet's
+// second half kick of step n and first half kick and drift of step n+1 in
+// one pass over the particles, with the same forces; symplectic Euler's
+// kick and drift of step n, late. Bit for bit what the separate calls give;
+// the pass also zeroes the forces and torques it has read (the core's
+// clearing in pre_force then clears only the per-species accelerations: the
+// pass has the lines in cache, a clearing pass would read them again). The
+// core fuses only where nothing can look at the particles in between: the
+// integrator is the only component of initial_integrate and integrate, runs
+// every step, and at step n no component is due in gas_step, post_step or
+// output and n is not the run's last step. A checkpoint, or anything else
+// that needs the state whole, first gets the pending `integrate` call.
 //
 // A component's rate `every: N` means: stages before the clock advances run
 // when the step index n is a multiple of N; stages after it run when the
