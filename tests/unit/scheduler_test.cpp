@@ -151,7 +151,9 @@ TEST(Scheduler, TimeSpentSettlingIsKeptApartFromTheRunsRows) {
   const auto split = t.find("while the bed settled");
   ASSERT_NE(split, std::string::npos) << t;
   const std::string run = t.substr(0, split), settle = t.substr(split);
-  EXPECT_EQ(calls_in(run, "integrator", "integrate"), 30) << t;
+  // (in the run, symplectic Euler's pass of a step may come late as the
+  // next step's fused_integrate: stages.hpp; 30 passes either way)
+  EXPECT_EQ(calls_in(run, "integrator", "integrate") + calls_in(run, "integrator", "fused_integrate"), 30) << t;
   EXPECT_EQ(calls_in(settle, "integrator", "integrate"), 100) << t;
   // The force evaluation before settling belongs to it; the one at t0 to the run.
   EXPECT_EQ(calls_in(settle, "contact", "force"), 101) << t;
