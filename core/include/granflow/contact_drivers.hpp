@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <type_traits>
+#include <vector>
 
 #include "granflow/contact_loop.hpp"
 #include "granflow/errors.hpp"
@@ -80,15 +82,23 @@ struct ContactScratch {
     double tx[kBatch], ty[kBatch], tz[kBatch];              // n x F_t
     int coef[kBatch];                                       // index into the law's coefficient table
   };
+  // A block's batch in whole pages of its own, not inside the blocks' array:
+  // there, on 2 threads, block 1's law pass ran 10-13% slower than block 0's
+  // for the same work, and the slowness moved with the buffer when the
+  // blocks swapped buffers (docs/performance.md, step 13); not seen on 1
+  // thread. Allocated with its block, so no allocation in the step loop.
+  struct alignas(4096) PageBatch {
+    Batch b;
+  };
   struct alignas(64) Block {
     std::vector<std::uint32_t> inner;  // the touching pairs
     std::vector<Deferred> deferred;
-    Batch batch;
+    std::unique_ptr<PageBatch> batch = std::make_unique<PageBatch>();
   };
   struct alignas(64) WallBlock {
     std::vector<std::uint64_t> now;       // per particle of the block: a bit per wall touched
     std::vector<std::uint64_t> touching;  // particle index * 64 + wall
-    Batch batch;
+    std::unique_ptr<PageBatch> batch = std::make_unique<PageBatch>();
   };
   std::vector<Block> blocks;
   std::vector<WallBlock> wall_blocks;
@@ -218,7 +228,7 @@ void apply_pair_contacts(State& st, double dt, const Table& table, ContactScratc
       now[q] = touch;
     }
     sc.deferred.clear();
-    ContactScratch::Batch& B = sc.batch;
+    ContactScratch::Batch& B = sc.batch->b;
     const std::uint32_t owned_end = blk.particle_end;
     const auto* vd = reinterpret_cast<const double*>(v);
     const auto* wd = reinterpret_cast<const double*>(w);
@@ -372,7 +382,7 @@ void apply_wall_contacts(State& st, double dt, const Table& table, ContactScratc
       for (; bits; bits &= bits - 1)
         sc.touching.push_back((std::uint64_t{i} << 6) | static_cast<std::uint64_t>(__builtin_ctzll(bits)));
     }
-    ContactScratch::Batch& B = sc.batch;
+    ContactScratch::Batch& B = sc.batch->b;
     const std::size_t total = sc.touching.size();
     for (std::size_t start = 0; start < total; start += ContactScratch::kBatch) {
       const std::size_t nq = std::min(ContactScratch::kBatch, total - start);

@@ -94,6 +94,7 @@ inline constexpr std::array kTable{
     entry<std::shared_ptr<int>>("std::shared_ptr"),
     entry<std::function<void()>>("std::function"),
     entry<Eigen::Vector3d>("Eigen::Vector3d"),
+    entry<ContactScratch::PageBatch>("ContactScratch::PageBatch"),
 };
 
 }  // namespace granflow::plugin_layout
