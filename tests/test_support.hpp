@@ -69,6 +69,21 @@ inline std::string read_file(const fs::path& p) {
   return s.str();
 }
 
+// The calls column of a timing table's row (instance, stage), or -1; with
+// `type`, only a row of that component type counts.
+inline long long calls_in(const std::string& table, const std::string& instance, const std::string& stage,
+                          const std::string& type = {}) {
+  std::istringstream in(table);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream w(line);
+    std::string a, t, st;
+    long long n = -1;
+    if (w >> a >> t >> st >> n && a == instance && st == stage && (type.empty() || t == type)) return n;
+  }
+  return -1;
+}
+
 // A simulation built from scenario text through the whole path a user takes
 // (plugins found by name, every block validated). Test plugins are on the path.
 // The cells of a CSV file, row by row (quoted cells unquoted; a quote

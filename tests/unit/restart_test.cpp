@@ -7,7 +7,6 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -231,15 +230,7 @@ TEST_P(Restart, FusedKicksGiveTheSeparatePassesBits) {
     ASSERT_EQ(rb.status, 0) << rb.err;
     // The fused pass ran: at 4 of every 5 steps in both runs.
     const std::string timing = gftest::read_file(b / "timing.txt");
-    std::istringstream rows(timing);
-    bool fused = false;
-    for (std::string row; std::getline(rows, row);) {
-      std::istringstream cells(row);
-      std::string name, type, stage, calls;
-      cells >> name >> type >> stage >> calls;
-      fused = fused || (type == integrator && stage == "fused_integrate" && calls == "960");
-    }
-    EXPECT_TRUE(fused) << timing;
+    EXPECT_EQ(gftest::calls_in(timing, "integrator", "fused_integrate", integrator), 960) << timing;
     const auto end_a = granflow::read_checkpoint_file((a / ckpt(1200)).string());
     const auto end_b = granflow::read_checkpoint_file((b / ckpt(1200)).string());
     expect_same_particles(end_a, end_b);

@@ -115,19 +115,6 @@ TEST(Scheduler, AComponentTypeDeclaresItsOwnRateAndASceneMayOverrideIt) {
   g_log = nullptr;
 }
 
-// The calls column of a timing table's row (instance, stage), or -1.
-long long calls_in(const std::string& table, const std::string& instance, const std::string& stage) {
-  std::istringstream in(table);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream w(line);
-    std::string a, type, st;
-    long long n = -1;
-    if (w >> a >> type >> st >> n && a == instance && st == stage) return n;
-  }
-  return -1;
-}
-
 TEST(Scheduler, TimeSpentSettlingIsKeptApartFromTheRunsRows) {
   // A particle resting on the floor: the first speed check, after 100 steps,
   // finds it at rest; then 30 steps of the run.
@@ -153,10 +140,12 @@ TEST(Scheduler, TimeSpentSettlingIsKeptApartFromTheRunsRows) {
   const std::string run = t.substr(0, split), settle = t.substr(split);
   // (in the run, symplectic Euler's pass of a step may come late as the
   // next step's fused_integrate: stages.hpp; 30 passes either way)
-  EXPECT_EQ(calls_in(run, "integrator", "integrate") + calls_in(run, "integrator", "fused_integrate"), 30) << t;
-  EXPECT_EQ(calls_in(settle, "integrator", "integrate"), 100) << t;
+  EXPECT_EQ(gftest::calls_in(run, "integrator", "integrate") + gftest::calls_in(run, "integrator", "fused_integrate"),
+            30)
+      << t;
+  EXPECT_EQ(gftest::calls_in(settle, "integrator", "integrate"), 100) << t;
   // The force evaluation before settling belongs to it; the one at t0 to the run.
-  EXPECT_EQ(calls_in(settle, "contact", "force"), 101) << t;
-  EXPECT_EQ(calls_in(run, "contact", "force"), 31) << t;
+  EXPECT_EQ(gftest::calls_in(settle, "contact", "force"), 101) << t;
+  EXPECT_EQ(gftest::calls_in(run, "contact", "force"), 31) << t;
   EXPECT_EQ(t.find("settling               (core)"), std::string::npos) << "settling counted twice\n" << t;
 }
