@@ -146,14 +146,19 @@ std::map<std::string, std::string> key_values(const fs::path& file) {
 // The wall time and the rate over every segment of a run (a run the sweep
 // continued from a checkpoint has several), from its log: each segment's
 // `performance:` line (particles x steps in seconds of step loop) and the
-// sweep's own line after it ends.
+// sweep's own line after it ends. A continued run's last segment prints
+// what all its legs cost (`run wall time:`, from the checkpoints' clocks);
+// that figure wins, since a segment that died with its machine logged no
+// end line.
 constexpr const char* kSegmentEnd = "== sweep: the run's process ended after ";
+constexpr const char* kRunWall = "run wall time: ";
 
 void read_log(const fs::path& log, Point& p) {
   std::ifstream f(log);
   std::string line;
-  double particle_steps = 0, loop = 0, wall = 0;
+  double particle_steps = 0, loop = 0, wall = 0, run_wall = 0;
   while (std::getline(f, line)) {
+    if (line.starts_with(kRunWall)) run_wall = std::strtod(line.c_str() + std::strlen(kRunWall), nullptr);
     if (line.starts_with("performance: ")) {
       // (the loop time from the rate, which is computed from it unrounded)
       double n = 0, steps = 0, secs = 0, rate = 0;
@@ -165,6 +170,7 @@ void read_log(const fs::path& log, Point& p) {
       wall += std::strtod(line.c_str() + std::strlen(kSegmentEnd), nullptr);
     }
   }
+  if (run_wall > 0) wall = run_wall;
   p.wall = wall > 0 ? number(wall) : "";
   p.rate = loop > 0 ? number(particle_steps / loop) : "";
 }

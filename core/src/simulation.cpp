@@ -411,6 +411,7 @@ void Simulation::advance(std::int64_t steps) {
 
 fs::path Simulation::run() {
   auto t0 = std::chrono::steady_clock::now();
+  leg_start_ = t0;
   // (first: a bad GRANFLOW_PROGRESS_INTERVAL is refused before anything runs)
   Progress progress(!options_.quiet, settings_.start_time, settings_.end_time, settings_.steps);
   if (!options_.restart.empty()) {
@@ -455,13 +456,22 @@ fs::path Simulation::run() {
       static_cast<long long>(state_.neighbors.kept_by_check()));
   std::ofstream f(settings_.output_file("timing.txt"));
   scheduler_.write_timing_table(f, wall);
-  f << "\n" << settle_summary_ << perf;
+  // A continued run: what all its legs cost (each earlier leg up to the
+  // checkpoint the next continued from; work redone after a lost leg's last
+  // checkpoint is not counted). granflow sweep reports this figure.
+  char legs[256] = "";
+  if (continuing_run_)
+    std::snprintf(legs, sizeof legs,
+                  "run wall time: %.3f s over its legs (this leg %.3f s, the earlier ones %.3f s up to the "
+                  "checkpoint this one continued from)\n",
+                  wall_before_ + wall, wall, wall_before_);
+  f << "\n" << settle_summary_ << perf << legs;
   if (!options_.quiet) {
     std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size() << " particles, "
               << wall << " s wall):\n";
     scheduler_.write_timing_table(std::cout, wall);
   }
-  std::cout << perf;
+  std::cout << perf << legs;
   return settings_.output_dir;
 }
 

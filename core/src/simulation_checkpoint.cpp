@@ -96,6 +96,8 @@ CheckpointData Simulation::capture() {
   w.put("clock/step", step_);
   w.put("clock/time", time_);
   w.put("clock/time_step", settings_.time_step);
+  w.put("clock/wall",
+        wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - leg_start_).count());
   {
     std::ostringstream rng;
     rng << rng_;
@@ -340,6 +342,10 @@ void Simulation::restore(const fs::path& file) {
     in >> rng_;
     if (!in) throw core.error("the random generator's state does not read back");
   }
+  // (absent in checkpoints from before the run's wall time was recorded)
+  wall_before_ = core.has("clock/wall") ? core.number("clock/wall") : 0.0;
+  if (!(wall_before_ >= 0) || !std::isfinite(wall_before_))
+    throw core.error("clock/wall, the wall seconds of the run's earlier legs, must be a finite number >= 0");
 
   auto& P = state_.particles;
   const auto& id = core.integers("particles/id");

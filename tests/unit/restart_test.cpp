@@ -5,6 +5,8 @@
 // every bad checkpoint is a clear error that writes nothing.
 #include <hdf5.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -182,7 +184,7 @@ TEST_P(Restart, KilledWhileWritingACheckpointThenRestartedIsBitIdentical) {
   for (auto f : end_a.at("contact_history/in_contact").u8) touching += f;
   EXPECT_GT(touching, 20u) << "the test should have many contacts";
   for (const auto& [key, v] : end_a) {
-    if (key == "provenance/start_time") continue;
+    if (key == "provenance/start_time" || key == "clock/wall") continue;  // (the clocks of two runs)
     ASSERT_TRUE(end_b.count(key)) << key;
     const auto& w = end_b.at(key);
     EXPECT_TRUE(v.f64 == w.f64 && v.i64 == w.i64 && v.u32 == w.u32 && v.u8 == w.u8 && v.text == w.text) << key;
@@ -313,6 +315,21 @@ TEST(RestartRefuses, BadCheckpointsWithAClearErrorAndDamageNothing) {
     expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(copy) + " --output " + q(a)), "version",
                    "the checkpoint was written by granflow 0.0.1 (build ");
   }
+  // The run's wall time so far not a time: -1 and NaN.
+  for (const double bad : {-1.0, std::nan("")}) {
+    const fs::path copy = d.path() / "bad_wall.h5";
+    fs::remove(copy);
+    fs::copy_file(good, copy);
+    hid_t f = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    hid_t ds = H5Dopen2(f, "clock/wall", H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &bad);
+    H5Dclose(ds);
+    H5Fclose(f);
+    expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(copy) + " --output " + q(a)), "clock/wall",
+                   "clock/wall, the wall seconds of the run's earlier legs, must be a finite number >= 0");
+  }
   EXPECT_TRUE(before == snapshot()) << "a refused restart changed the run's folder";
   // --restart needs its argument.
   EXPECT_EQ(run_cli("run " + q(file) + " --restart").status, 2);
@@ -402,6 +419,46 @@ TEST(Restart, TwiceFromACheckpointBeforeTheWritersFirstCallKeepsItsFiles) {
   EXPECT_TRUE(h5a.count("snapshots/000004/position"));  // (calls at 0, 300, ..., 1200)
   for (const auto& [path, v] : h5a) EXPECT_TRUE(h5b.count(path) && same_bits(v, h5b.at(path))) << path;
   EXPECT_EQ(gftest::read_file(a / "series.csv"), gftest::read_file(b / "series.csv"));
+}
+
+// A continued run reports what all its legs cost: each checkpoint records
+// the run's wall seconds so far (clock/wall), and the leg continued from it
+// adds its own (`run wall time:`, which granflow sweep reads: a leg that
+// died with its machine logs nothing itself).
+TEST(Restart, AContinuedRunCountsTheWallTimeOfItsEarlierLegs) {
+  TempDir d;
+  const fs::path file = d.write("scene.yaml", scene(1));
+  const fs::path b = d.path() / "b";
+  CliResult first = run_cli("run --quiet " + q(file) + " --output " + q(b));
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_EQ(first.out.find("run wall time"), std::string::npos) << "a run of one leg has no earlier legs";
+  const double at900 = granflow::read_checkpoint_file((b / ckpt(900)).string()).at("clock/wall").f64.at(0);
+  const double at1200 = granflow::read_checkpoint_file((b / ckpt(1200)).string()).at("clock/wall").f64.at(0);
+  EXPECT_GT(at900, 0);
+  EXPECT_GT(at1200, at900);  // the same leg, later
+  auto legs = [](const std::string& out, double& total, double& leg, double& before) {
+    const auto at = out.find("run wall time: ");
+    return at != std::string::npos &&
+           std::sscanf(out.c_str() + at, "run wall time: %lf s over its legs (this leg %lf s, the earlier ones %lf s",
+                       &total, &leg, &before) == 3;
+  };
+  CliResult second = run_cli("run --quiet " + q(file) + " --restart " + q(b / ckpt(900)));
+  ASSERT_EQ(second.status, 0) << second.err;
+  double total = 0, leg = 0, before = 0;
+  ASSERT_TRUE(legs(second.out, total, leg, before)) << second.out;
+  EXPECT_NEAR(before, at900, 1e-3);  // (printed to a millisecond)
+  EXPECT_GT(leg, 0);
+  EXPECT_NEAR(total, before + leg, 2e-3);
+  EXPECT_NE(gftest::read_file(b / "timing.txt").find("run wall time: "), std::string::npos);
+  // A third leg, from the second leg's last checkpoint, counts both before it.
+  const double second_end = granflow::read_checkpoint_file((b / ckpt(1200)).string()).at("clock/wall").f64.at(0);
+  EXPECT_GT(second_end, at900);
+  EXPECT_LE(second_end, total + 1e-3);  // (its last checkpoint came just before the end)
+  CliResult third = run_cli("run --quiet " + q(file) + " --restart " + q(b / ckpt(1200)));
+  ASSERT_EQ(third.status, 0) << third.err;
+  ASSERT_TRUE(legs(third.out, total, leg, before)) << third.out;
+  EXPECT_NEAR(before, second_end, 1e-3);
+  EXPECT_GT(before, at900);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -193,6 +194,13 @@ TEST(Sweep, ResumesWithoutRedoingAFinishedRunAndDrawsThePhaseDiagram) {
   EXPECT_TRUE(fs::exists(p3 / "timing.txt"));
   rows = csv_rows(d.path() / "sw/sweep.csv");
   EXPECT_EQ(rows[4][3], "done");
+  // Its wall time is the run's over both legs (the first up to the
+  // checkpoint the second continued from), not the two processes' sum.
+  const std::string log = gftest::read_file(d.path() / "sw/logs" / (rows[4].back() + ".log"));
+  const auto legs = log.find("run wall time: ");
+  ASSERT_NE(legs, std::string::npos) << log;
+  const double run_wall = std::stod(log.substr(legs + std::strlen("run wall time: ")));
+  EXPECT_NEAR(std::stod(rows[4][7]), run_wall, 1e-3 * run_wall) << rows[4][7];
 
   r = run_cli("sweep bed.yaml --output sw --vary components.box.frequency=50,150", d.path());
   EXPECT_EQ(r.status, 1);

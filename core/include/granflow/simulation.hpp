@@ -104,6 +104,12 @@ class Simulation {
   std::vector<std::filesystem::path> checkpoints_;
   std::int64_t last_checkpoint_step_ = -1;
   std::chrono::steady_clock::time_point last_checkpoint_wall_{};
+  // The run's wall time over its legs (a run continued from a checkpoint is
+  // a second leg): the earlier legs' seconds up to the checkpoint this leg
+  // continued from (its clock/wall), and when this leg began. A checkpoint
+  // records both summed, so the last leg knows what the whole run cost.
+  double wall_before_ = 0;
+  std::chrono::steady_clock::time_point leg_start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace granflow
