@@ -149,7 +149,7 @@ std::map<std::string, std::string> key_values(const fs::path& file) {
 // sweep's own line after it ends. A continued run's last segment prints
 // what all its legs cost (`run wall time:`, from the checkpoints' clocks);
 // that figure wins, since a segment that died with its machine logged no
-// end line.
+// end line ("unknown" reads as 0: the segments' sum then).
 constexpr const char* kSegmentEnd = "== sweep: the run's process ended after ";
 constexpr const char* kRunWall = "run wall time: ";
 

@@ -460,11 +460,16 @@ fs::path Simulation::run() {
   // checkpoint the next continued from; work redone after a lost leg's last
   // checkpoint is not counted). granflow sweep reports this figure.
   char legs[256] = "";
-  if (continuing_run_)
+  if (continuing_run_ && wall_known_)
     std::snprintf(legs, sizeof legs,
                   "run wall time: %.3f s over its legs (this leg %.3f s, the earlier ones %.3f s up to the "
                   "checkpoint this one continued from)\n",
                   wall_before_ + wall, wall, wall_before_);
+  else if (continuing_run_)
+    std::snprintf(legs, sizeof legs,
+                  "run wall time: unknown (this leg %.3f s; its checkpoint is from before granflow recorded the "
+                  "earlier legs' time)\n",
+                  wall);
   f << "\n" << settle_summary_ << perf << legs;
   if (!options_.quiet) {
     std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size() << " particles, "

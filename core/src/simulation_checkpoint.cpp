@@ -96,8 +96,9 @@ CheckpointData Simulation::capture() {
   w.put("clock/step", step_);
   w.put("clock/time", time_);
   w.put("clock/time_step", settings_.time_step);
-  w.put("clock/wall",
-        wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - leg_start_).count());
+  if (wall_known_)
+    w.put("clock/wall",
+          wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - leg_start_).count());
   {
     std::ostringstream rng;
     rng << rng_;
@@ -343,7 +344,8 @@ void Simulation::restore(const fs::path& file) {
     if (!in) throw core.error("the random generator's state does not read back");
   }
   // (absent in checkpoints from before the run's wall time was recorded)
-  wall_before_ = core.has("clock/wall") ? core.number("clock/wall") : 0.0;
+  wall_known_ = core.has("clock/wall");
+  wall_before_ = wall_known_ ? core.number("clock/wall") : 0.0;
   if (!(wall_before_ >= 0) || !std::isfinite(wall_before_))
     throw core.error("clock/wall, the wall seconds of the run's earlier legs, must be a finite number >= 0");
 

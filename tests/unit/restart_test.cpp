@@ -459,6 +459,18 @@ TEST(Restart, AContinuedRunCountsTheWallTimeOfItsEarlierLegs) {
   ASSERT_TRUE(legs(third.out, total, leg, before)) << third.out;
   EXPECT_NEAR(before, second_end, 1e-3);
   EXPECT_GT(before, at900);
+  // A checkpoint without clock/wall (written before it was recorded): the
+  // earlier legs' time is unknown, and said so, not counted as 0 (which
+  // granflow sweep reads as no figure).
+  const fs::path old = d.path() / "no_wall.h5";
+  fs::copy_file(b / ckpt(1200), old);
+  hid_t f = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Ldelete(f, "clock/wall", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  CliResult unknown = run_cli("run --quiet " + q(file) + " --restart " + q(old) + " --output " + q(b));
+  ASSERT_EQ(unknown.status, 0) << unknown.err;
+  EXPECT_NE(unknown.out.find("run wall time: unknown (this leg "), std::string::npos) << unknown.out;
 }
 
 }  // namespace

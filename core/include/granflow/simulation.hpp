@@ -108,7 +108,9 @@ class Simulation {
   // a second leg): the earlier legs' seconds up to the checkpoint this leg
   // continued from (its clock/wall), and when this leg began. A checkpoint
   // records both summed, so the last leg knows what the whole run cost.
+  // (unknown after a checkpoint without it: then none is written on)
   double wall_before_ = 0;
+  bool wall_known_ = true;
   std::chrono::steady_clock::time_point leg_start_ = std::chrono::steady_clock::now();
 };
 
