@@ -1,5 +1,6 @@
 #include "granflow/parallel.hpp"
 
+#include <array>
 #include <exception>
 #include <vector>
 
@@ -19,12 +20,18 @@ int hardware_threads() {
 
 void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void* context) {
   if (blocks <= 0) return;
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(blocks));
+  // One slot per block, on the stack for the usual few blocks (this runs
+  // several times a step: no allocation in the step loop), on the heap for
+  // more.
+  constexpr int kOnStack = 64;
+  std::array<std::exception_ptr, kOnStack> local;
+  std::vector<std::exception_ptr> many(blocks > kOnStack ? static_cast<std::size_t>(blocks) : 0);
+  std::exception_ptr* errors = blocks > kOnStack ? many.data() : local.data();
   auto guarded = [&](int b) {
     try {
       body(context, b);
     } catch (...) {  // an exception must not leave an OpenMP region
-      errors[static_cast<std::size_t>(b)] = std::current_exception();
+      errors[b] = std::current_exception();
     }
   };
 #ifdef GRANFLOW_HAVE_OPENMP
@@ -38,8 +45,8 @@ void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void
   (void)threads;
   for (int b = 0; b < blocks; ++b) guarded(b);
 #endif
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  for (int b = 0; b < blocks; ++b)  // the first block's error, whichever thread ran it
+    if (errors[b]) std::rethrow_exception(errors[b]);
 }
 
 }  // namespace granflow

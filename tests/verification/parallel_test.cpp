@@ -4,6 +4,12 @@
 // thread only by the order of summation (round-off, amplified by collisions).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "granflow/parallel.hpp"
 #include "test_support.hpp"
 
 using namespace granflow;
@@ -98,5 +104,29 @@ TEST(Parallel, ThreadCountsAgreeUpToRoundOff) {
     EXPECT_LT(dx, 1e-15) << threads << " threads";  // m; particles move ~60 um in 100 steps
     EXPECT_LT(dv, 1e-10) << threads << " threads";  // m/s; speeds ~0.3 m/s
     RecordProperty("max_position_difference_" + std::to_string(threads), std::to_string(dx));
+  }
+}
+
+// An exception in a block must not leave the OpenMP region: every block
+// still runs, and the caller gets the error of the first block that threw,
+// whichever thread ran it, with a few blocks (their error slots on the
+// stack) and with many (on the heap).
+TEST(Parallel, TheFirstBlocksErrorReachesTheCallerAfterEveryBlockRan) {
+  for (const int blocks : {8, 200}) {
+    for (const int threads : {1, 2}) {
+      std::vector<int> ran(static_cast<std::size_t>(blocks), 0);
+      const int first = blocks == 8 ? 3 : 70, second = blocks == 8 ? 5 : 150;
+      std::string what;
+      try {
+        parallel_blocks(blocks, threads, [&](int b) {
+          ran[static_cast<std::size_t>(b)] = 1;
+          if (b == second || b == first) throw std::runtime_error("block " + std::to_string(b));
+        });
+      } catch (const std::runtime_error& e) {
+        what = e.what();
+      }
+      EXPECT_EQ(what, "block " + std::to_string(first)) << blocks << " blocks, " << threads << " threads";
+      EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), blocks);
+    }
   }
 }
