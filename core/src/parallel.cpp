@@ -21,8 +21,8 @@ int hardware_threads() {
 void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void* context) {
   if (blocks <= 0) return;
   // One slot per block, on the stack for the usual few blocks (this runs
-  // several times a step: no allocation in the step loop), on the heap for
-  // more.
+  // several times a step: a heap allocation fewer each time), on the heap
+  // for more.
   constexpr int kOnStack = 64;
   std::array<std::exception_ptr, kOnStack> local;
   std::vector<std::exception_ptr> many(blocks > kOnStack ? static_cast<std::size_t>(blocks) : 0);
