@@ -11,9 +11,12 @@
 // or a packed record make the gather itself cheaper on this machine?
 //   g++ -std=c++20 -O2 -march=native -fopenmp-simd -fno-math-errno -fno-trapping-math
 //       bench/micro/gather_layouts.cpp -o /tmp/gather_layouts && /tmp/gather_layouts
-// (one line). Each round prints ns per touching pair for each way; compare
-// within a round, the machine's speed drifts between rounds.
+// (one line; an argument sets the particle count, 30,000 by default, with
+// 4.3 candidate pairs a particle). Each round prints ns per touching pair for
+// each way; compare within a round, the machine's speed drifts between rounds.
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstddef>
 #include <cstdio>
 #include <vector>
@@ -108,8 +111,8 @@ double sink(const Batch& B, size_t nq) {
   for (size_t q = 0; q < nq; ++q) t += B.dx[q] + B.wz[q] + B.h2[q] + B.coef[q];
   return t;
 }
-int main() {
-  const size_t n = 30000, np = 129000;
+int main(int argc, char** argv) {
+  const size_t n = argc > 1 ? atol(argv[1]) : 30000, np = n * 43 / 10;
   std::mt19937 g(1);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<double> x(3 * n), v(3 * n), w(3 * n), r(n), m(n);
@@ -152,11 +155,12 @@ int main() {
     S[i].s = s[i];
   }
   Batch B;
+  const int iters = n > 100000 ? 10 : 200;
   double t = 0;
   for (int rep = 0; rep < 3; ++rep)
     for (int mode = 0; mode < 3; ++mode) {
       auto t0 = std::chrono::steady_clock::now();
-      for (int it = 0; it < 200; ++it)
+      for (int it = 0; it < iters; ++it)
         for (size_t st = 0; st < inner.size(); st += 64) {
           size_t nq = std::min<size_t>(64, inner.size() - st);
           if (mode == 2)
@@ -174,7 +178,7 @@ int main() {
              mode == 2 ? "packed"
              : mode    ? "simd"
                        : "scalar",
-             dt / 200 / inner.size() * 1e9);
+             dt / iters / inner.size() * 1e9);
     }
   printf("%g\n", t);
 }
