@@ -280,6 +280,18 @@ def mixing_axis(ax):
     ax.axhline(1.0, color="#999999", linewidth=0.8, linestyle=":")
 
 
+def wrapped(text, width=70):
+    """A title in lines of at most about `width` characters, broken after
+    '_', ',' or a space: a sweep point's folder name can be 150 long."""
+    lines, line = [], ""
+    for part in re.split(r"(?<=[_, ])", text):
+        if line and len(line) + len(part) > width:
+            lines.append(line)
+            line = ""
+        line += part
+    return "\n".join(lines + [line])
+
+
 def cmd_mixing(a):
     if len(a.run_dirs) > 1:
         return cmd_mixing_compare(a)
@@ -293,7 +305,7 @@ def cmd_mixing(a):
         m = cols[f"{gname}.mixing_index"]
         top.plot(t, m, color="k")
         mixing_axis(top)
-        top.set_title(f"{os.path.basename(os.path.abspath(a.run_dir))}: segregation ({gname})")
+        top.set_title(wrapped(f"{os.path.basename(os.path.abspath(a.run_dir))}: segregation ({gname})"), fontsize=10)
         colours = species_colours(species)
         for k, s in enumerate(species):
             key = height_key(gname, s)
@@ -342,7 +354,8 @@ def cmd_mixing_compare(a):
         bottom.plot(t, cols[keys[0]] - cols[keys[1]], color=colour, label=label, linewidth=1.5)
     mixing_axis(top)
     top.legend(loc="best", fontsize=8)
-    top.set_title("segregation: " + ", ".join(os.path.basename(os.path.abspath(r)) for r in a.run_dirs))
+    top.set_title(wrapped("segregation: " + ", ".join(os.path.basename(os.path.abspath(r)) for r in a.run_dirs)),
+                  fontsize=10)
     bottom.axhline(0.0, color="#999999", linewidth=0.8, linestyle=":")
     bottom.set_ylabel(f"mean height / bed height:\n{pair[0]} minus {pair[1]}")
     bottom.set_xlabel("t [s]")

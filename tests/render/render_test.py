@@ -3,6 +3,7 @@
 asked for and shows both species' colours, the gas arrows are drawn when a
 field is there, the mixing plot (of one run or two) and the phase diagram
 are written, and bad input gives one clear error. Usage: render_test.py GRANFLOW_EXE RENDER_PY"""
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -121,6 +122,16 @@ with tempfile.TemporaryDirectory() as tmp:
     if p.returncode == 0 and q.returncode == 0:
         check(np.array_equal(mpimg.imread(p.stdout.strip()), mpimg.imread(q.stdout.strip())),
               "the kept folder's picture is the full folder's")
+
+    # A sweep point's folder name runs to 150 characters: the title is broken
+    # into lines that fit the 7-inch picture, and loses nothing.
+    spec = importlib.util.spec_from_file_location("render", render)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    title = "0_time_step=1.04e-6s" + "_every=4808" * 12 + "_end_time=10: segregation (cycle)"
+    lines = module.wrapped(title).split("\n")
+    check("".join(lines) == title and len(lines) == 3 and max(map(len, lines)) <= 70,
+          "a long title in lines of at most 70 characters: " + repr(lines))
 
     # Two runs in one picture: a line per run (the first black, the second red) in both panels.
     p = run(["/usr/bin/python3", render, "mixing", *runs, "--out", os.path.join(tmp, "cmp")])
