@@ -30,7 +30,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -195,12 +194,58 @@ bool read_results(const fs::path& dir, Point& p) {
   return true;
 }
 
-// SIGTERM, SIGINT or SIGHUP while the runs go on: set here, and the sweep
-// stops its runs (the same signal to each), waits for them and exits, so
-// that no run goes on writing into the folder unwatched (a later sweep would
-// start a second one there).
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+// SIGTERM, SIGINT or SIGHUP while the runs go on: the sweep stops its runs
+// (the same signal to each), waits for them and exits, so that no run goes
+// on writing into the folder unwatched (a later sweep would start a second
+// one there). The stop signals and SIGCHLD are blocked while the sweep
+// runs and taken with sigwaitinfo, so one that comes at any moment, even
+// just before the sweep starts to wait, is pending and not lost (a handler
+// and a blocking waitpid left a window where it was noticed only when a run
+// ended, hours later). The runs start with the mask the sweep had. A stop
+// signal the sweep was started ignoring (SIGHUP under nohup, SIGINT in a
+// background job) stays ignored, by the sweep and so by its runs.
+class SweepSignals {
+ public:
+  static constexpr int kStop[] = {SIGTERM, SIGINT, SIGHUP};
+  SweepSignals() {
+    sigemptyset(&stop_);
+    for (int sig : kStop) {
+      struct sigaction now {};
+      if (sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+      sigaddset(&stop_, sig);
+    }
+    wake_ = stop_;
+    sigaddset(&wake_, SIGCHLD);
+    sigprocmask(SIG_BLOCK, &wake_, &before_);
+  }
+  ~SweepSignals() {
+    // (a stop signal still pending would end the process once unblocked)
+    const timespec now{0, 0};
+    while (sigtimedwait(&stop_, nullptr, &now) > 0) {}
+    sigprocmask(SIG_SETMASK, &before_, nullptr);
+  }
+  SweepSignals(const SweepSignals&) = delete;
+  SweepSignals& operator=(const SweepSignals&) = delete;
+  const sigset_t& before() const { return before_; }
+  // A stop signal already pending (taken), or 0.
+  int stop_pending() const {
+    const timespec now{0, 0};
+    const int sig = sigtimedwait(&stop_, nullptr, &now);
+    return sig > 0 ? sig : 0;
+  }
+  // Waits for a run to end (0) or a stop signal (the signal).
+  int wait() const {
+    for (;;) {
+      const int sig = sigwaitinfo(&wake_, nullptr);
+      if (sig == SIGCHLD) return 0;
+      if (sig > 0) return sig;
+      if (errno != EINTR) throw RunError(std::string("waiting for the sweep's runs: ") + std::strerror(errno));
+    }
+  }
+
+ private:
+  sigset_t stop_{}, wake_{}, before_{};
+};
 
 // The files of a finished point that --keep copies: what sweep.csv, the
 // phase diagram and tools/render.py's curves are made from.
@@ -629,6 +674,7 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::chrono::steady_clock::time_point start;
   };
   std::map<pid_t, Running> running;
+  const SweepSignals signals;  // (from here to the end: the stop signals wait their turn)
   // The table in DIR and, with --keep, in KEEP (made here when no point has
   // finished yet: a sweep stopped or failed before one did still keeps it).
   auto save_csv = [&]() {
@@ -669,26 +715,23 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    posix_spawnattr_t attr;  // (the run gets the signal mask the sweep had, not its blocked one)
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setsigmask(&attr, &signals.before());
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
     std::vector<char*> cargv;
     cargv.reserve(argv.size() + 1);
     for (auto& s : argv) cargv.push_back(s.data());
     cargv.push_back(nullptr);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, cargv.data(), environ);
+    const int rc = posix_spawn(&pid, self.c_str(), &fa, &attr, cargv.data(), environ);
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) throw RunError("cannot start " + self.string() + ": " + std::strerror(rc));
     running[pid] = {k, std::chrono::steady_clock::now()};
     std::cout << "sweep: started " << p.name << " (" << how << ")\n" << std::flush;
   };
-  // (without SA_RESTART: the signal ends the wait below)
-  struct sigaction stop_action {};
-  stop_action.sa_handler = on_stop_signal;
-  sigemptyset(&stop_action.sa_mask);
-  g_stop_signal = 0;
-  const int stop_signals[] = {SIGTERM, SIGINT, SIGHUP};
-  for (int sig : stop_signals) sigaction(sig, &stop_action, nullptr);
-  auto stop_runs = [&]() {
-    const int sig = g_stop_signal;
+  auto stop_runs = [&](int sig) {
     for (const auto& [pid, r] : running) ::kill(pid, sig);
     std::size_t stopped = 0;
     for (const auto& [pid, r] : running) {
@@ -706,7 +749,6 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
           << "== sweep: stopped by signal " << sig << "; the run continues from its last checkpoint when the sweep "
           << "is run again\n";
     }
-    for (int s : stop_signals) std::signal(s, SIG_DFL);
     save_csv();
     std::cout << "sweep: stopped by signal " << sig << "; " << stopped
               << " run(s) stopped; run the sweep again to continue\n"
@@ -714,14 +756,19 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     return 128 + sig;
   };
   while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs && !g_stop_signal)
+    if (const int sig = signals.stop_pending()) return stop_runs(sig);
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
       start_one(pending[next++]);
-    if (g_stop_signal) return stop_runs();
+      if (const int sig = signals.stop_pending()) return stop_runs(sig);
+    }
+    // A run that ended (SIGCHLD is not queued: one may stand for several, so
+    // each pass reaps one and looks again), else wait.
     int wstatus = 0;
-    const pid_t pid = ::waitpid(-1, &wstatus, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;  // (a stop signal: handled at the top)
-      throw RunError(std::string("waiting for the sweep's runs: ") + std::strerror(errno));
+    const pid_t pid = ::waitpid(-1, &wstatus, WNOHANG);
+    if (pid < 0) throw RunError(std::string("waiting for the sweep's runs: ") + std::strerror(errno));
+    if (pid == 0) {
+      if (const int sig = signals.wait()) return stop_runs(sig);
+      continue;
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -756,7 +803,6 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
   }
   save_csv();  // (also when every point was done before)
 
-  for (int sig : stop_signals) std::signal(sig, SIG_DFL);
   std::cout << "sweep: results in " << (out / "sweep.csv").string() << "\n";
   const bool shaken = std::all_of(points.begin(), points.end(),
                                   [](const Point& p) { return std::isfinite(p.frequency) && std::isfinite(p.gamma); });

@@ -300,6 +300,26 @@ TEST(Sweep, AStopSignalStopsItsRunsToo) {
             std::string::npos);
 }
 
+// A stop signal the sweep was started ignoring (SIGHUP under nohup) stays
+// ignored by the sweep and its runs; SIGTERM still stops both.
+TEST(Sweep, AnIgnoredHangupStaysIgnored) {
+  TempDir d;
+  std::string scene = kShaken;
+  scene.replace(scene.find("end_time: 0.002 s"), 17, "end_time: 0.5 s");  // (many seconds)
+  std::ofstream(d.path() / "bed.yaml") << scene;
+  const std::string cmd = "cd '" + d.path().string() +
+                          "' || exit 1; (trap '' HUP; GRANFLOW_CONFIG=/nonexistent exec '" + GRANFLOW_EXE +
+                          "' sweep bed.yaml --output sw --vary components.box.frequency=50 --threads 1 > out 2> err) & "
+                          "pid=$!; sleep 1; kill -HUP $pid; sleep 1; kill -TERM $pid; wait $pid; echo $? > rc";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string out = gftest::read_file(d.path() / "out");
+  EXPECT_EQ(gftest::read_file(d.path() / "rc"), "143\n") << out;  // 128 + SIGTERM: the hangup did not stop it
+  EXPECT_NE(out.find("sweep: stopped by signal 15; 1 run(s) stopped"), std::string::npos) << out;
+  const auto rows = csv_rows(d.path() / "sw/sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][2], "stopped (signal 15)");
+}
+
 // A bad value fails before any run starts, naming the point.
 TEST(Sweep, ABadValueIsRefusedBeforeAnythingRuns) {
   TempDir d;
