@@ -14,8 +14,8 @@ they share one diameter), exact whatever the closure. The voidage is the
 cells' voidage weighted by their solids fraction (1 - eps). Both are
 averaged over the snapshots in [from, to]. mu_g is the file's
 /grid gas_viscosity attribute (written since 2026-12-23), else the gas
-component's `viscosity` in the run's scenario.resolved.yaml, or --viscosity
-(Pa s).
+component's `viscosity` in the run's scenario.resolved.yaml where the scene
+set it (the paper's scenes do, in base_air.yaml), or --viscosity (Pa s).
 
     /usr/bin/python3 tools/drag_factor.py RUN_DIR [--from 8 --to 10] [--viscosity 1.8e-5]
 
@@ -32,7 +32,8 @@ import yaml
 
 
 def scene_viscosity(run):
-    """The gas component's viscosity [Pa s] from RUN/scenario.resolved.yaml (older files)."""
+    """The gas component's viscosity [Pa s] from RUN/scenario.resolved.yaml (older files), where the scene
+    gave it (the resolved scene lists what the scene set, not the plugins' defaults)."""
     path = os.path.join(run, "scenario.resolved.yaml")
     if not os.path.exists(path):
         sys.exit(f"{path}: not found, and the HDF5 file names no gas_viscosity; give --viscosity")
@@ -44,7 +45,8 @@ def scene_viscosity(run):
             if len(value) > 1 and value[1:] != ["Pa", "s"]:
                 sys.exit(f"{path}: component '{name}': viscosity '{block['viscosity']}' is not in Pa s; give --viscosity")
             return float(value[0])
-    sys.exit(f"{path}: no component with a viscosity (a gas); give --viscosity")
+    sys.exit(f"{path}: no component gives a viscosity (a gas left at its plugin's default does not record it "
+             "there, and this HDF5 file predates /grid's gas_viscosity); give --viscosity")
 
 
 def main():

@@ -9,9 +9,12 @@ Usage: drag_factor_test.py GRANFLOW_EXE DRAG_FACTOR_PY"""
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
+
+import h5py
 
 from checks import check, finish
 
@@ -76,6 +79,34 @@ with tempfile.TemporaryDirectory() as tmp:
     # The viscosity comes from the file (the scene gives none); one given instead scales F by its ratio.
     got = factor(tool_run(stokes, "--viscosity", "3.6e-5").stdout)
     check(got is not None and abs(got[0] - 0.5) < 1e-9, "--viscosity overrides the scene's (twice mu: F halves)")
+    # A file from before /grid had gas_viscosity: the viscosity from the run's
+    # scenario.resolved.yaml, where the scene gave one (the resolved scene
+    # lists what was set, not the plugins' defaults, and this scene sets none).
+    old = os.path.join(tmp, "old")
+    shutil.copytree(stokes, old)
+    with h5py.File(os.path.join(old, "particles.h5"), "a") as f:
+        del f["grid"].attrs["gas_viscosity"]
+    p = tool_run(old)
+    check(p.returncode != 0 and "no component gives a viscosity" in p.stderr and "give --viscosity" in p.stderr,
+          "no viscosity in the file, none in the scene: clear error")
+    resolved = os.path.join(old, "scenario.resolved.yaml")
+    with open(resolved) as fh:
+        text = fh.read()
+    check("    type: compressible_gas\n" in text, "the resolved scene has the gas component")
+
+    def with_viscosity(value):
+        with open(resolved, "w") as fh:
+            fh.write(text.replace("    type: compressible_gas\n", f"    type: compressible_gas\n    viscosity: {value}\n"))
+
+    with_viscosity("3.6e-5 Pa s")
+    got = factor(tool_run(old).stdout)
+    check(got is not None and abs(got[0] - 0.5) < 1e-9, "the scene's viscosity is the one used (twice the run's: F halves)")
+    with_viscosity("18 uPa s")
+    p = tool_run(old)
+    check(p.returncode != 0 and "is not in Pa s; give --viscosity" in p.stderr, "a viscosity in other units: clear error")
+    os.remove(resolved)
+    p = tool_run(old)
+    check(p.returncode != 0 and "scenario.resolved.yaml: not found" in p.stderr, "neither file nor scene: clear error")
     p = tool_run(stokes, "--from", "5")
     check(p.returncode != 0 and "no snapshot with a gas grid in [5.0, None] s" in p.stderr, "an empty window: clear error")
     p = tool_run(os.path.join(tmp, "nothing"))
