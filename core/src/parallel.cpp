@@ -1,7 +1,14 @@
 #include "granflow/parallel.hpp"
 
+#include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <exception>
+#include <mutex>
+#include <pthread.h>
+#include <thread>
 #include <vector>
 
 #ifdef GRANFLOW_HAVE_OPENMP
@@ -18,6 +25,131 @@ int hardware_threads() {
 #endif
 }
 
+namespace {
+
+// The core's own thread team for parallel_for_blocks. A parallel call through
+// libgomp cost about 3 us here, against 0.55 us for two threads that spin on
+// one atomic each way (bench/micro/two_threads.cpp), and a step makes several
+// (docs/performance.md). Workers spin for a while after a call, then sleep
+// on the generation counter until the next. Block b runs on thread
+// b % threads (the caller is thread 0), as before; which thread runs a block
+// changes no result anyway. One call at a time: a call from another thread
+// while the team is busy, or from inside a block, runs its blocks itself.
+class Team {
+ public:
+  static Team& instance() {
+    static Team team;
+    return team;
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+
+  // Runs fn(context, b) for every block on `threads` threads; false (nothing
+  // run) when the team is taken.
+  bool run(int blocks, int threads, void (*fn)(void*, int), void* context) {
+    if (in_call_ || forked_.load(std::memory_order_relaxed)) return false;
+    std::unique_lock<std::mutex> lock(use_, std::try_to_lock);
+    if (!lock.owns_lock()) return false;
+    in_call_ = true;
+    if (static_cast<int>(workers_.size()) < threads - 1) {
+      while (static_cast<int>(workers_.size()) < threads - 1) {
+        const auto index = static_cast<int>(workers_.size()) + 1;
+        const std::uint64_t now = generation_.load(std::memory_order_relaxed);
+        workers_.emplace_back([this, index, now] { work(index, now); });
+      }
+      // More threads than cores: a spinning thread would take the core from
+      // the one it waits for, so every wait yields or sleeps at once. (Asked
+      // only when the team grows: glibc reads a file under /sys for it.)
+      const unsigned cores = std::thread::hardware_concurrency();
+      crowded_.store(cores != 0 && workers_.size() + 1 > cores, std::memory_order_relaxed);
+    }
+    blocks_ = blocks;
+    threads_ = threads;
+    fn_ = fn;
+    context_ = context;
+    pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_seq_cst);  // (publishes the job above)
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
+    for (int b = 0; b < blocks; b += threads) fn(context, b);
+    const bool crowded = crowded_.load(std::memory_order_relaxed);
+    for (int spins = 0; pending_.load(std::memory_order_acquire) != 0; ++spins)
+      if (!crowded && spins < 100000)
+        pause();
+      else
+        std::this_thread::yield();  // (a worker descheduled)
+    in_call_ = false;
+    return true;
+  }
+
+ private:
+  // A child of fork() has none of the workers: it runs every call itself.
+  Team() {
+    pthread_atfork(nullptr, nullptr, [] { forked_.store(true, std::memory_order_relaxed); });
+  }
+  ~Team() {
+    if (forked_.load(std::memory_order_relaxed)) {
+      for (auto& w : workers_) w.detach();  // (not there to join)
+      return;
+    }
+    stop_.store(true, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_seq_cst);
+    generation_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
+  // Worker `index` (1 ..): waits for the generation to move on from `seen`,
+  // runs its blocks of that call (every worker answers every call, so the
+  // next call cannot start while one still reads this one's job), and again.
+  void work(int index, std::uint64_t seen) {
+    for (;;) {
+      std::uint64_t now = generation_.load(std::memory_order_acquire);
+      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+      const bool crowded = crowded_.load(std::memory_order_relaxed);
+      for (int spins = 0; now == seen; ++spins) {
+        pause();
+        if (crowded || (spins % 256 == 255 && std::chrono::steady_clock::now() > spin_until)) {
+          sleepers_.fetch_add(1, std::memory_order_seq_cst);
+          generation_.wait(seen, std::memory_order_seq_cst);  // (returns at once if it moved on meanwhile)
+          sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+        }
+        now = generation_.load(std::memory_order_acquire);
+      }
+      seen = now;
+      if (stop_.load(std::memory_order_relaxed)) return;
+      in_call_ = true;       // (a parallel call from inside a block runs its blocks itself)
+      if (index < threads_)  // (a call on fewer threads than the team has: the others only answer)
+        for (int b = index; b < blocks_; b += threads_) fn_(context_, b);
+      in_call_ = false;
+      pending_.fetch_sub(1, std::memory_order_release);
+    }
+  }
+
+  std::mutex use_;
+  std::vector<std::thread> workers_;
+  // the call's job, written before the generation moves on
+  int blocks_ = 0, threads_ = 1;
+  void (*fn_)(void*, int) = nullptr;
+  void* context_ = nullptr;
+  alignas(64) std::atomic<std::uint64_t> generation_{0};
+  alignas(64) std::atomic<int> pending_{0};  // workers yet to finish the call
+  alignas(64) std::atomic<int> sleepers_{0};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> crowded_{false};  // more threads than cores
+  static thread_local bool in_call_;
+  static std::atomic<bool> forked_;
+};
+
+thread_local bool Team::in_call_ = false;
+std::atomic<bool> Team::forked_{false};
+
+}  // namespace
+
 void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void* context) {
   if (blocks <= 0) return;
   // One slot per block, on the stack for the usual few blocks (this runs
@@ -27,24 +159,22 @@ void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void
   std::array<std::exception_ptr, kOnStack> local;
   std::vector<std::exception_ptr> many(blocks > kOnStack ? static_cast<std::size_t>(blocks) : 0);
   std::exception_ptr* errors = blocks > kOnStack ? many.data() : local.data();
-  auto guarded = [&](int b) {
+  struct Call {
+    void (*body)(void*, int);
+    void* context;
+    std::exception_ptr* errors;
+  } call{body, context, errors};
+  auto guarded = [](void* c, int b) {
+    auto& k = *static_cast<Call*>(c);
     try {
-      body(context, b);
-    } catch (...) {  // an exception must not leave an OpenMP region
-      errors[b] = std::current_exception();
+      k.body(k.context, b);
+    } catch (...) {  // an exception must not leave a worker thread
+      k.errors[b] = std::current_exception();
     }
   };
-#ifdef GRANFLOW_HAVE_OPENMP
-  if (threads > 1 && blocks > 1) {
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-    for (int b = 0; b < blocks; ++b) guarded(b);
-  } else {
-    for (int b = 0; b < blocks; ++b) guarded(b);
-  }
-#else
-  (void)threads;
-  for (int b = 0; b < blocks; ++b) guarded(b);
-#endif
+  threads = std::min(threads, blocks);
+  if (threads <= 1 || !Team::instance().run(blocks, threads, guarded, &call))
+    for (int b = 0; b < blocks; ++b) guarded(&call, b);
   for (int b = 0; b < blocks; ++b)  // the first block's error, whichever thread ran it
     if (errors[b]) std::rethrow_exception(errors[b]);
 }

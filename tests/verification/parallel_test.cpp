@@ -4,7 +4,14 @@
 // thread only by the order of summation (round-off, amplified by collisions).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -129,4 +136,68 @@ TEST(Parallel, TheFirstBlocksErrorReachesTheCallerAfterEveryBlockRan) {
       EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), blocks);
     }
   }
+}
+
+// The core's thread team (parallel.cpp) runs every block exactly once,
+// whatever the thread count from call to call (the team grows to the
+// largest; a call on fewer threads leaves the others idle), with more
+// threads than blocks, from inside a block (run there by the caller), and
+// from two threads at once (the one that finds the team taken runs its
+// blocks itself).
+TEST(Parallel, TheTeamRunsEveryBlockOnceHoweverItIsCalled) {
+  std::vector<std::atomic<int>> count(16);
+  auto check_once = [&](int blocks, int threads) {
+    for (auto& c : count) c.store(0);
+    parallel_blocks(blocks, threads, [&](int b) { count[static_cast<std::size_t>(b)].fetch_add(1); });
+    for (int b = 0; b < 16; ++b)
+      ASSERT_EQ(count[static_cast<std::size_t>(b)].load(), b < blocks ? 1 : 0)
+          << blocks << " blocks on " << threads << " threads, block " << b;
+  };
+  for (int round = 0; round < 50; ++round)
+    for (const int threads : {2, 4, 3, 2})
+      for (const int blocks : {1, 2, 3, 5, 9, 16}) check_once(blocks, threads);
+  // nested: each outer block's inner call runs all its blocks
+  std::vector<std::atomic<int>> inner(12);
+  parallel_blocks(4, 2, [&](int b) {
+    parallel_blocks(
+        3, 2, [&](int c) { inner[(3 * static_cast<std::size_t>(b)) + static_cast<std::size_t>(c)].fetch_add(1); });
+  });
+  for (auto& c : inner) EXPECT_EQ(c.load(), 1);
+  // two callers at once
+  std::vector<long> mine(8, 0), theirs(8, 0);
+  std::thread other([&] {
+    for (int k = 0; k < 2000; ++k) parallel_blocks(8, 2, [&](int b) { ++theirs[static_cast<std::size_t>(b)]; });
+  });
+  for (int k = 0; k < 2000; ++k) parallel_blocks(8, 2, [&](int b) { ++mine[static_cast<std::size_t>(b)]; });
+  other.join();
+  EXPECT_EQ(std::count(mine.begin(), mine.end(), 2000), 8);
+  EXPECT_EQ(std::count(theirs.begin(), theirs.end(), 2000), 8);
+}
+
+// A child of fork() has none of the team's workers: its calls run all their
+// blocks themselves instead of waiting for workers that are not there.
+TEST(Parallel, AForkedChildRunsItsCallsItself) {
+  std::vector<int> warm(4, 0);
+  parallel_blocks(4, 2, [&](int b) { warm[static_cast<std::size_t>(b)] = 1; });  // (the team exists before the fork)
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::vector<int> ran(6, 0);
+    parallel_blocks(6, 2, [&](int b) { ran[static_cast<std::size_t>(b)] = 1; });
+    _exit(std::count(ran.begin(), ran.end(), 1) == 6 ? 0 : 1);
+  }
+  int status = 0;
+  pid_t done = 0;
+  for (int k = 0; k < 1000 && done == 0; ++k) {  // up to 10 s
+    done = waitpid(child, &status, WNOHANG);
+    if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (done == 0) {
+    kill(child, SIGKILL);
+    waitpid(child, &status, 0);
+    FAIL() << "the forked child's parallel call did not finish in 10 s";
+  }
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(std::count(warm.begin(), warm.end(), 1), 4);
 }
