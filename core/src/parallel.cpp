@@ -50,8 +50,9 @@ class Team {
     if (in_call_ || forked_.load(std::memory_order_relaxed)) return false;
     std::unique_lock<std::mutex> lock(use_, std::try_to_lock);
     if (!lock.owns_lock()) return false;
-    in_call_ = true;
     if (static_cast<int>(workers_.size()) < threads - 1) {
+      // (a thread that cannot be made throws std::system_error to the caller,
+      // which stops the run with its message; the workers made so far stay)
       while (static_cast<int>(workers_.size()) < threads - 1) {
         const auto index = static_cast<int>(workers_.size()) + 1;
         const std::uint64_t now = generation_.load(std::memory_order_relaxed);
@@ -63,6 +64,7 @@ class Team {
       const unsigned cores = std::thread::hardware_concurrency();
       crowded_.store(cores != 0 && workers_.size() + 1 > cores, std::memory_order_relaxed);
     }
+    in_call_ = true;
     blocks_ = blocks;
     threads_ = threads;
     fn_ = fn;
