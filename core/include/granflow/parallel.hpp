@@ -1,8 +1,9 @@
-// Threads for the particle loops (OpenMP underneath, hidden in the core so a
-// plugin needs no OpenMP flags). Work is cut into contiguous blocks that are
-// fixed by the thread count alone, and every block is summed in a fixed order,
-// so a run gives identical results run to run for a given thread count.
-// Without OpenMP (e.g. the clang fuzz build) the blocks run one after another.
+// Threads for the particle loops (a thread team of the core's own, in
+// core/src/parallel.cpp, so a plugin needs no threading flags; OpenMP, where
+// built in, only gives the default thread count). Work is cut into contiguous
+// blocks that are fixed by the thread count alone, and every block is summed
+// in a fixed order, so a run gives identical results run to run for a given
+// thread count.
 #pragma once
 #include <algorithm>
 #include <cstddef>
