@@ -261,23 +261,30 @@ TEST(Sweep, KeptPointsGoOnInAnotherFolderWithoutRunningAgain) {
   EXPECT_NE(r.err.find("an unfinished one"), std::string::npos) << r.err;
 }
 
-// A sweep stopped by a signal (SIGTERM to the sweep alone: `timeout
-// --foreground`, as `kill PID` or a batch system sends it) stops its runs
-// with the same signal and waits
+// Shell: wait (up to 2 minutes) until the sweep in the background has said
+// it started its run.
+const std::string kWhenStarted =
+    "for i in $(seq 1200); do grep -q 'sweep: started' out 2>/dev/null && break; sleep 0.1; done; ";
+
+// A sweep stopped by a signal (SIGTERM to the sweep alone, as `kill PID` or
+// a batch system sends it) stops its runs with the same signal and waits
 // for them: no run goes on writing into the folder unwatched, where a later
 // sweep would start a second one. sweep.csv says which point was stopped,
-// in the --keep folder too, made then although no point had finished.
+// in the --keep folder too, made then although no point had finished. (The
+// signal is sent once the run has started, not after fixed seconds, which
+// a loaded machine may not give it.)
 TEST(Sweep, AStopSignalStopsItsRunsToo) {
   TempDir d;
   std::string scene = kShaken;
   scene.replace(scene.find("end_time: 0.002 s"), 17, "end_time: 0.5 s");  // (many seconds)
   std::ofstream(d.path() / "bed.yaml") << scene;
-  const std::string cmd =
-      "cd '" + d.path().string() + "' && GRANFLOW_CONFIG=/nonexistent timeout --foreground -s TERM 2 '" + GRANFLOW_EXE +
-      "' sweep bed.yaml --output sw --keep kept --vary components.box.frequency=50 --threads 1 > out 2> err";
-  const int raw = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(raw));
-  EXPECT_EQ(WEXITSTATUS(raw), 124);  // timeout sent its signal
+  const std::string cmd = "cd '" + d.path().string() + "' || exit 1; (GRANFLOW_CONFIG=/nonexistent exec '" +
+                          GRANFLOW_EXE +
+                          "' sweep bed.yaml --output sw --keep kept --vary components.box.frequency=50 --threads 1 "
+                          "> out 2> err) & pid=$!; " +
+                          kWhenStarted + "sleep 0.5; kill -TERM $pid; wait $pid; echo $? > rc";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(gftest::read_file(d.path() / "rc"), "143\n");  // 128 + SIGTERM
   const std::string out = gftest::read_file(d.path() / "out");
   EXPECT_NE(out.find("sweep: started 0_frequency=50"), std::string::npos) << out;
   EXPECT_NE(out.find("sweep: stopped by signal 15; 1 run(s) stopped"), std::string::npos) << out;
@@ -310,7 +317,8 @@ TEST(Sweep, AnIgnoredHangupStaysIgnored) {
   const std::string cmd = "cd '" + d.path().string() +
                           "' || exit 1; (trap '' HUP; GRANFLOW_CONFIG=/nonexistent exec '" + GRANFLOW_EXE +
                           "' sweep bed.yaml --output sw --vary components.box.frequency=50 --threads 1 > out 2> err) & "
-                          "pid=$!; sleep 1; kill -HUP $pid; sleep 1; kill -TERM $pid; wait $pid; echo $? > rc";
+                          "pid=$!; " +
+                          kWhenStarted + "kill -HUP $pid; sleep 1; kill -TERM $pid; wait $pid; echo $? > rc";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string out = gftest::read_file(d.path() / "out");
   EXPECT_EQ(gftest::read_file(d.path() / "rc"), "143\n") << out;  // 128 + SIGTERM: the hangup did not stop it
