@@ -16,11 +16,13 @@ void ContactHistory::set_width(int w) {
   in_contact_.assign(first_.size(), 0);
 }
 
-void ContactHistory::renumber(const std::vector<std::uint32_t>& old_to_new) {
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    first_[k] = old_to_new[first_[k]];
-    second_[k] = old_to_new[second_[k]];
-  }
+void ContactHistory::renumber(const std::vector<std::uint32_t>& old_to_new, int threads) {
+  parallel_ranges(first_.size(), threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      first_[k] = old_to_new[first_[k]];
+      second_[k] = old_to_new[second_[k]];
+    }
+  });
 }
 
 std::size_t ContactHistory::carry(const std::uint32_t* a, const std::uint32_t* b, std::size_t n, std::size_t particles,
@@ -31,17 +33,43 @@ std::size_t ContactHistory::carry(const std::uint32_t* a, const std::uint32_t* b
   // finds its new slot by a binary search in its first particle's row: no
   // buckets, and the held slots (not all new pairs) are visited, in parallel
   // (each new slot is written by at most one old one).
-  bool grouped = true;
-  for (std::size_t k = 1; k < n && grouped; ++k) grouped = a[k - 1] < a[k] || (a[k - 1] == a[k] && b[k - 1] < b[k]);
-  for (std::size_t k = 0; k < n && grouped; ++k) grouped = a[k] < b[k] && a[k] < particles;
+  // (Every pass over the new slots is in blocks of slots: the rebuild is
+  // otherwise serial here, and on 2 threads this was a quarter of a shaken
+  // bed's rebuild time, docs/performance.md.)
+  const int nbn = n >= 16384 ? threads : 1;
+  std::vector<std::uint8_t> ordered(static_cast<std::size_t>(nbn), 0);
+  parallel_blocks(nbn, threads, [&](int blk) {
+    const auto [k0, k1] = block_range(n, nbn, blk);
+    bool g = true;
+    for (std::size_t k = std::max<std::size_t>(k0, 1); k < k1 && g; ++k)
+      g = a[k - 1] < a[k] || (a[k - 1] == a[k] && b[k - 1] < b[k]);
+    for (std::size_t k = k0; k < k1 && g; ++k) g = a[k] < b[k] && a[k] < particles;
+    ordered[static_cast<std::size_t>(blk)] = g;
+  });
+  const bool grouped = std::all_of(ordered.begin(), ordered.end(), [](std::uint8_t g) { return g != 0; });
   if (grouped) {
-    row_start_.assign(particles + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) ++row_start_[a[k] + 1];
-    for (std::size_t p = 1; p < row_start_.size(); ++p) row_start_[p] += row_start_[p - 1];
+    // row_start_[p]: the first slot whose a >= p (the slots are grouped by
+    // a, ascending). Slot k sets the rows from the one after its
+    // predecessor's to its own, so each row is set once.
+    row_start_.resize(particles + 1);
     std::vector<double>& values = spare_values_;
     std::vector<std::uint8_t>& flags = spare_flags_;
-    values.assign(n * w, 0.0);
-    flags.assign(n, 0);
+    values.resize(n * w);
+    flags.resize(n);
+    parallel_blocks(nbn, threads, [&](int blk) {
+      const auto [k0, k1] = block_range(n, nbn, blk);
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::size_t from = k == 0 ? 0 : a[k - 1] + std::size_t{1};
+        for (std::size_t q = from; q <= a[k]; ++q) row_start_[q] = static_cast<std::uint32_t>(k);
+      }
+      if (k1 == n)
+        for (std::size_t q = n == 0 ? 0 : a[n - 1] + std::size_t{1}; q <= particles; ++q)
+          row_start_[q] = static_cast<std::uint32_t>(n);
+      std::fill(values.begin() + static_cast<std::ptrdiff_t>(k0 * w),
+                values.begin() + static_cast<std::ptrdiff_t>(k1 * w), 0.0);
+      std::fill(flags.begin() + static_cast<std::ptrdiff_t>(k0), flags.begin() + static_cast<std::ptrdiff_t>(k1),
+                std::uint8_t{0});
+    });
     const std::size_t old_n = first_.size();
     const int nb = old_n >= 16384 ? threads : 1;
     std::vector<std::size_t> kept_in(static_cast<std::size_t>(nb), 0);
@@ -63,7 +91,7 @@ std::size_t ContactHistory::carry(const std::uint32_t* a, const std::uint32_t* b
       }
       kept_in[static_cast<std::size_t>(blk)] = kept;
     });
-    return adopt(a, b, n, kept_in);
+    return adopt(a, b, n, kept_in, threads);
   }
   // Any order: bucket the held slots by their smaller particle.
   std::vector<std::uint32_t>& live = live_;
@@ -109,7 +137,7 @@ std::size_t ContactHistory::carry(const std::uint32_t* a, const std::uint32_t* b
     }
     kept_in[static_cast<std::size_t>(blk)] = kept;
   });
-  return adopt(a, b, n, kept_in);
+  return adopt(a, b, n, kept_in, threads);
 }
 
 // A slot holds a contact when its flag is set or its history is not zero.
@@ -123,9 +151,13 @@ bool ContactHistory::held(std::size_t k) const {
 
 // The new list and the values carry() put in the spare buffers become current.
 std::size_t ContactHistory::adopt(const std::uint32_t* a, const std::uint32_t* b, std::size_t n,
-                                  const std::vector<std::size_t>& kept_in) {
-  first_.assign(a, a + n);
-  second_.assign(b, b + n);
+                                  const std::vector<std::size_t>& kept_in, int threads) {
+  first_.resize(n);
+  second_.resize(n);
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    std::copy(a + lo, a + hi, first_.begin() + static_cast<std::ptrdiff_t>(lo));
+    std::copy(b + lo, b + hi, second_.begin() + static_cast<std::ptrdiff_t>(lo));
+  });
   values_.swap(spare_values_);
   in_contact_.swap(spare_flags_);
   std::size_t kept = 0;

@@ -62,43 +62,73 @@ std::size_t State::add_particle(int s, double radius, const Vec3& x, const Vec3&
 }
 
 void State::reorder(const std::vector<std::uint32_t>& order, int threads) {
+  // Every pass below is split over the particles (or slots): a rebuild runs
+  // this, and serial it was a fifth of a shaken bed's rebuild time on 2
+  // threads (docs/performance.md). Each writes disjoint places: the same
+  // result at every thread count.
   const std::size_t n = particles.size();
   std::vector<std::uint32_t> old_to_new(n);
-  for (std::size_t k = 0; k < n; ++k) old_to_new[order[k]] = static_cast<std::uint32_t>(k);
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) old_to_new[order[k]] = static_cast<std::uint32_t>(k);
+  });
   particles.permute(order, threads);
   const std::size_t row = walls.size() * static_cast<std::size_t>(wall_history_width);
   const bool rows = row > 0 && wall_history.size() == n * row;
+  const int nb = n >= 1024 ? std::max(threads, 1) : 1;
   if (wall_contacts.size() == n) {
     std::vector<std::uint64_t> m(n);
-    for (std::size_t k = 0; k < n; ++k) m[k] = wall_contacts[order[k]];
+    // The new bits, and how many particles touching a wall each block holds.
+    std::vector<std::size_t> at(static_cast<std::size_t>(nb) + 1, 0);
+    parallel_blocks(nb, threads, [&](int b) {
+      const auto [lo, hi] = block_range(n, nb, b);
+      std::size_t c = 0;
+      for (std::size_t k = lo; k < hi; ++k) c += (m[k] = wall_contacts[order[k]]) != 0;
+      at[static_cast<std::size_t>(b) + 1] = c;
+    });
     if (rows) {
-      // Only particles touching a wall have history: lift their rows out,
-      // zero them, put them back at the new places (no second full-size
-      // array: it was 4 MB of the reference bed's peak memory).
-      std::vector<double> moved;
-      std::vector<std::uint32_t> to;
-      for (std::size_t k = 0; k < n; ++k)
-        if (m[k]) {
-          const double* src = wall_history.data() + order[k] * row;
-          moved.insert(moved.end(), src, src + row);
-          to.push_back(static_cast<std::uint32_t>(k));
-        }
-      for (std::size_t i = 0; i < n; ++i)
-        if (wall_contacts[i]) std::fill_n(wall_history.data() + i * row, row, 0.0);
-      for (std::size_t q = 0; q < to.size(); ++q)
-        std::copy_n(moved.data() + q * row, row, wall_history.data() + to[q] * row);
+      // Only particles touching a wall have history: lift their rows out (in
+      // their new order), zero them, put them back at the new places (no
+      // second full-size array: it was 4 MB of the reference bed's peak
+      // memory).
+      for (std::size_t b = 0; b < static_cast<std::size_t>(nb); ++b) at[b + 1] += at[b];
+      std::vector<double>& moved = spare_wall_history_;
+      moved.resize(at.back() * row);
+      auto each_touching = [&](int b, auto&& f) {  // f(new index, its place in `moved`)
+        const auto [lo, hi] = block_range(n, nb, b);
+        std::size_t q = at[static_cast<std::size_t>(b)];
+        for (std::size_t k = lo; k < hi; ++k)
+          if (m[k]) f(k, q++);
+      };
+      parallel_blocks(nb, threads, [&](int b) {
+        each_touching(b, [&](std::size_t k, std::size_t q) {
+          std::copy_n(wall_history.data() + order[k] * row, row, moved.data() + q * row);
+        });
+      });
+      parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i)
+          if (wall_contacts[i]) std::fill_n(wall_history.data() + i * row, row, 0.0);
+      });
+      parallel_blocks(nb, threads, [&](int b) {
+        each_touching(b, [&](std::size_t k, std::size_t q) {
+          std::copy_n(moved.data() + q * row, row, wall_history.data() + k * row);
+        });
+      });
     }
     wall_contacts.swap(m);
   } else if (rows) {  // no contact bits: move every row
     spare_wall_history_.resize(wall_history.size());
-    for (std::size_t k = 0; k < n; ++k)
-      std::copy_n(wall_history.data() + order[k] * row, row, spare_wall_history_.data() + k * row);
+    parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k)
+        std::copy_n(wall_history.data() + order[k] * row, row, spare_wall_history_.data() + k * row);
+    });
     wall_history.swap(spare_wall_history_);
   }
-  contact_history.renumber(old_to_new);
+  contact_history.renumber(old_to_new, threads);
   if (gas.force.size() == n) {  // the held gas forces follow their particles
     std::vector<Vec3> g(n);
-    for (std::size_t k = 0; k < n; ++k) g[k] = gas.force[order[k]];
+    parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) g[k] = gas.force[order[k]];
+    });
     gas.force.swap(g);
   }
 }

@@ -1,3 +1,8 @@
+#include <algorithm>
+#include <array>
+#include <map>
+#include <numeric>
+#include <random>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -131,4 +136,92 @@ TEST(State, ReorderMovesEveryFieldAndRenumbersContactHistory) {
   EXPECT_EQ(s.contact_history.carry(a2.data(), b2.data(), 2, 4), 2u);
   EXPECT_DOUBLE_EQ(s.contact_history.values(0)[0], 12.0);
   EXPECT_DOUBLE_EQ(s.contact_history.values(1)[0], 3.0);
+}
+
+// The carry over a rebuild and the reorder split their passes over the
+// threads (above 16,384 slots and 1,024 particles): at 1 and 3 threads they
+// give what a plain map of the old values says, slot by slot and row by row.
+TEST(State, CarryAndReorderGiveTheSameAtEveryThreadCount) {
+  constexpr std::uint32_t kParticles = 6000;
+  std::mt19937 gen(7);
+  auto rng = [&] { return static_cast<std::uint32_t>(gen()); };
+  auto pairs = [&](int per_particle) {  // grouped by the first, the second ascending
+    std::vector<std::uint32_t> a, b;
+    for (std::uint32_t i = 0; i + 1 < kParticles; ++i) {
+      std::set<std::uint32_t> js;
+      for (int q = 0; q < per_particle; ++q) js.insert(std::min(kParticles - 1, i + 1 + rng() % 40));
+      for (std::uint32_t j : js) a.push_back(i), b.push_back(j);
+    }
+    return std::pair{a, b};
+  };
+  const auto [a1, b1] = pairs(5);
+  const auto [a2, b2] = pairs(5);
+  ASSERT_GT(a1.size(), 16384u);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 4>> held;  // values and the flag
+  std::vector<ContactHistory> h(2);
+  for (std::size_t k = 0; k < a1.size(); ++k) {
+    const bool has_values = rng() % 3 == 0, touching = rng() % 5 == 0;
+    if (has_values || touching)
+      held[{a1[k], b1[k]}] = {has_values ? 1.0 + static_cast<double>(k) : 0.0, has_values ? -2.0 : 0.0, 0.5,
+                              touching ? 1.0 : 0.0};
+  }
+  for (std::size_t t = 0; t < 2; ++t) {
+    h[t].set_width(3);
+    h[t].carry(a1.data(), b1.data(), a1.size(), kParticles, 1);
+    for (std::size_t k = 0; k < a1.size(); ++k)
+      if (auto it = held.find({a1[k], b1[k]}); it != held.end()) {
+        for (std::size_t c = 0; c < 3; ++c) h[t].values(k)[c] = it->second[c];
+        h[t].in_contact()[k] = static_cast<std::uint8_t>(it->second[3]);
+      }
+  }
+  std::size_t expected_kept = 0;
+  for (std::size_t k = 0; k < a2.size(); ++k) expected_kept += held.count({a2[k], b2[k]});
+  ASSERT_GT(expected_kept, 1000u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(h[t].carry(a2.data(), b2.data(), a2.size(), kParticles, t == 0 ? 1 : 3), expected_kept);
+    for (std::size_t k = 0; k < a2.size(); ++k) {
+      const auto it = held.find({a2[k], b2[k]});
+      for (std::size_t c = 0; c < 3; ++c) ASSERT_EQ(h[t].values(k)[c], it == held.end() ? 0.0 : it->second[c]) << k;
+      ASSERT_EQ(h[t].in_contact()[k], it == held.end() ? 0 : static_cast<int>(it->second[3])) << k;
+    }
+  }
+
+  // The reorder: wall rows follow the particles touching a wall, the others'
+  // rows are zero; the pair list is renumbered.
+  std::vector<State> s(2);
+  std::vector<std::uint32_t> order(kParticles);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), gen);
+  std::vector<std::uint64_t> bits(kParticles);
+  auto row_value = [](std::uint32_t i, std::size_t e) { return i + 0.01 * static_cast<double>(e); };
+  for (auto& v : bits) v = rng() % 4 == 0 ? (rng() % 63) + 1u : 0u;
+  for (std::size_t t = 0; t < 2; ++t) {
+    s[t].species.add({"a", 1000, 1000, 1000, 1000});
+    s[t].species_acceleration.assign(1, Vec3::Zero());
+    for (std::uint32_t i = 0; i < kParticles; ++i) s[t].add_particle(0, 1e-3, Vec3(i, 0, 0));
+    s[t].walls = box_walls(Vec3::Zero(), Vec3::Ones());
+    s[t].wall_history_width = 3;
+    s[t].wall_history.assign(std::size_t{kParticles} * 6 * 3, 0.0);
+    s[t].wall_contacts = bits;
+    for (std::uint32_t i = 0; i < kParticles; ++i)
+      for (std::size_t e = 0; e < 18; ++e) s[t].wall_history[i * 18 + e] = bits[i] ? row_value(i, e) : 0.0;
+    s[t].contact_history.set_width(1);
+    s[t].contact_history.carry(a1.data(), b1.data(), a1.size(), kParticles, 1);
+    s[t].reorder(order, t == 0 ? 1 : 3);
+  }
+  for (std::uint32_t k = 0; k < kParticles; ++k) {
+    const std::uint32_t old = order[k];
+    ASSERT_EQ(s[1].particles.id()[k], old);
+    ASSERT_EQ(s[1].wall_contacts[k], bits[old]);
+    for (std::size_t e = 0; e < 18; ++e)
+      ASSERT_EQ(s[1].wall_history[k * 18 + e], bits[old] ? row_value(old, e) : 0.0) << k << " " << e;
+  }
+  std::vector<std::uint32_t> old_to_new(kParticles);
+  for (std::uint32_t k = 0; k < kParticles; ++k) old_to_new[order[k]] = k;
+  for (std::size_t k = 0; k < a1.size(); ++k) {
+    ASSERT_EQ(s[1].contact_history.first(k), old_to_new[a1[k]]);
+    ASSERT_EQ(s[1].contact_history.second(k), old_to_new[b1[k]]);
+  }
+  EXPECT_EQ(s[0].wall_history, s[1].wall_history);
+  EXPECT_EQ(s[0].contact_history.firsts(), s[1].contact_history.firsts());
 }

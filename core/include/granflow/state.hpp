@@ -71,7 +71,7 @@ class ContactHistory {
   std::size_t carry(const std::uint32_t* a, const std::uint32_t* b, std::size_t n, std::size_t particles,
                     int threads = 1);
   // The particles were reordered: particle p is now old_to_new[p].
-  void renumber(const std::vector<std::uint32_t>& old_to_new);
+  void renumber(const std::vector<std::uint32_t>& old_to_new, int threads = 1);
 
   // Checkpoints: the slots' pairs, values and flags, and their restore.
   const std::vector<std::uint32_t>& firsts() const { return first_; }
@@ -84,7 +84,7 @@ class ContactHistory {
  private:
   bool held(std::size_t slot) const;
   std::size_t adopt(const std::uint32_t* a, const std::uint32_t* b, std::size_t n,
-                    const std::vector<std::size_t>& kept_in);
+                    const std::vector<std::size_t>& kept_in, int threads);
 
   int width_ = 0;
   std::vector<std::uint32_t> first_, second_;
@@ -196,7 +196,7 @@ struct State {
                            const Vec3& angular_velocity = Vec3::Zero());
 
  private:
-  std::vector<double> spare_wall_history_;  // reorder's scratch when there are no contact bits (kept: no allocation)
+  std::vector<double> spare_wall_history_;  // reorder's scratch for the rows it moves (kept: no allocation)
 };
 
 // The same arrays as plain doubles (three per particle for the vectors), for
