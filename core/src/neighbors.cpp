@@ -457,7 +457,9 @@ void NeighborList::sort_and_build(ParticleArrays& p,
   const std::vector<std::uint32_t> order = order_by_cell(cell, grid.count());
   permute(order);
   std::vector<std::uint32_t> sorted(cell.size());
-  for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = cell[order[k]];
+  parallel_ranges(order.size(), blocks_wanted_, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) sorted[k] = cell[order[k]];
+  });
   build_with_cells(p, grid, sorted);
 }
 
@@ -472,7 +474,10 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
   const Vec3* x = p.position();
   const double* r = p.radius();
   const double skin = skin_;
-  x_at_build_.assign(x, x + n);
+  x_at_build_.resize(n);
+  parallel_ranges(n, blocks_wanted_, [&](std::size_t lo, std::size_t hi) {
+    std::copy(x + lo, x + hi, x_at_build_.begin() + static_cast<std::ptrdiff_t>(lo));
+  });
   assign_half_skins(p);
   const std::uint8_t* fast = fast_.data();
   const bool sorted = std::is_sorted(cell_of.begin(), cell_of.end());
@@ -555,16 +560,18 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     lf.resize(found);
     ls.resize(found);
   });
-  std::size_t total = 0;
-  for (const auto& l : local_first_) total += l.size();
-  first_.resize(total);
-  second_.resize(total);
-  std::size_t at = 0;
-  for (std::size_t b = 0; b < local_first_.size(); ++b) {
-    std::copy(local_first_[b].begin(), local_first_[b].end(), first_.begin() + static_cast<std::ptrdiff_t>(at));
-    std::copy(local_second_[b].begin(), local_second_[b].end(), second_.begin() + static_cast<std::ptrdiff_t>(at));
-    at += local_first_[b].size();
-  }
+  // The blocks' pairs joined in block order, each block copying its own.
+  std::vector<std::size_t> at(local_first_.size() + 1, 0);
+  for (std::size_t b = 0; b < local_first_.size(); ++b) at[b + 1] = at[b] + local_first_[b].size();
+  first_.resize(at.back());
+  second_.resize(at.back());
+  parallel_blocks(nb, threads, [&](int b) {
+    const auto ib = static_cast<std::size_t>(b);
+    std::copy(local_first_[ib].begin(), local_first_[ib].end(), first_.begin() + static_cast<std::ptrdiff_t>(at[ib]));
+    std::copy(local_second_[ib].begin(), local_second_[ib].end(),
+              second_.begin() + static_cast<std::ptrdiff_t>(at[ib]));
+  });
+  std::size_t total = at.back();
   add_fast_pairs(p, grid, sorted);
   total = first_.size();
   if (!sorted) {  // particles not in cell order: put the pairs in (i, j) order
