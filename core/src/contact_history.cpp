@@ -33,9 +33,9 @@ std::size_t ContactHistory::carry(const std::uint32_t* a, const std::uint32_t* b
   // finds its new slot by a binary search in its first particle's row: no
   // buckets, and the held slots (not all new pairs) are visited, in parallel
   // (each new slot is written by at most one old one).
-  // (Every pass over the new slots is in blocks of slots: the rebuild is
-  // otherwise serial here, and on 2 threads this was a quarter of a shaken
-  // bed's rebuild time, docs/performance.md.)
+  // (Every pass over the new slots is in blocks of slots: with these passes
+  // serial, the carry was a fifth of a shaken bed's rebuild time on 2
+  // threads, docs/performance.md.)
   const int nbn = n >= 16384 ? threads : 1;
   std::vector<std::uint8_t> ordered(static_cast<std::size_t>(nbn), 0);
   parallel_blocks(nbn, threads, [&](int blk) {

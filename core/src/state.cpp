@@ -63,8 +63,8 @@ std::size_t State::add_particle(int s, double radius, const Vec3& x, const Vec3&
 
 void State::reorder(const std::vector<std::uint32_t>& order, int threads) {
   // Every pass below is split over the particles (or slots): a rebuild runs
-  // this, and serial it was a fifth of a shaken bed's rebuild time on 2
-  // threads (docs/performance.md). Each writes disjoint places: the same
+  // this, and with them serial it was a tenth of a shaken bed's rebuild time
+  // on 2 threads (docs/performance.md). Each writes disjoint places: the same
   // result at every thread count.
   const std::size_t n = particles.size();
   std::vector<std::uint32_t> old_to_new(n);
