@@ -204,7 +204,7 @@ TEST(State, CarryAndReorderGiveTheSameAtEveryThreadCount) {
     s[t].wall_history.assign(std::size_t{kParticles} * 6 * 3, 0.0);
     s[t].wall_contacts = bits;
     for (std::uint32_t i = 0; i < kParticles; ++i)
-      for (std::size_t e = 0; e < 18; ++e) s[t].wall_history[i * 18 + e] = bits[i] ? row_value(i, e) : 0.0;
+      for (std::size_t e = 0; e < 18; ++e) s[t].wall_history[std::size_t{i} * 18 + e] = bits[i] ? row_value(i, e) : 0.0;
     s[t].contact_history.set_width(1);
     s[t].contact_history.carry(a1.data(), b1.data(), a1.size(), kParticles, 1);
     s[t].reorder(order, t == 0 ? 1 : 3);
@@ -214,7 +214,7 @@ TEST(State, CarryAndReorderGiveTheSameAtEveryThreadCount) {
     ASSERT_EQ(s[1].particles.id()[k], old);
     ASSERT_EQ(s[1].wall_contacts[k], bits[old]);
     for (std::size_t e = 0; e < 18; ++e)
-      ASSERT_EQ(s[1].wall_history[k * 18 + e], bits[old] ? row_value(old, e) : 0.0) << k << " " << e;
+      ASSERT_EQ(s[1].wall_history[std::size_t{k} * 18 + e], bits[old] ? row_value(old, e) : 0.0) << k << " " << e;
   }
   std::vector<std::uint32_t> old_to_new(kParticles);
   for (std::uint32_t k = 0; k < kParticles; ++k) old_to_new[order[k]] = k;
