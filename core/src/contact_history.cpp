@@ -154,10 +154,8 @@ std::size_t ContactHistory::adopt(const std::uint32_t* a, const std::uint32_t* b
                                   const std::vector<std::size_t>& kept_in, int threads) {
   first_.resize(n);
   second_.resize(n);
-  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
-    std::copy(a + lo, a + hi, first_.begin() + static_cast<std::ptrdiff_t>(lo));
-    std::copy(b + lo, b + hi, second_.begin() + static_cast<std::ptrdiff_t>(lo));
-  });
+  parallel_copy(a, n, first_.data(), threads);
+  parallel_copy(b, n, second_.data(), threads);
   values_.swap(spare_values_);
   in_contact_.swap(spare_flags_);
   std::size_t kept = 0;

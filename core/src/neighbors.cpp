@@ -457,9 +457,7 @@ void NeighborList::sort_and_build(ParticleArrays& p,
   const std::vector<std::uint32_t> order = order_by_cell(cell, grid.count());
   permute(order);
   std::vector<std::uint32_t> sorted(cell.size());
-  parallel_ranges(order.size(), blocks_wanted_, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t k = lo; k < hi; ++k) sorted[k] = cell[order[k]];
-  });
+  parallel_gather(cell.data(), order.data(), order.size(), sorted.data(), blocks_wanted_);
   build_with_cells(p, grid, sorted);
 }
 
@@ -475,9 +473,7 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
   const double* r = p.radius();
   const double skin = skin_;
   x_at_build_.resize(n);
-  parallel_ranges(n, blocks_wanted_, [&](std::size_t lo, std::size_t hi) {
-    std::copy(x + lo, x + hi, x_at_build_.begin() + static_cast<std::ptrdiff_t>(lo));
-  });
+  parallel_copy(x, n, x_at_build_.data(), blocks_wanted_);
   assign_half_skins(p);
   const std::uint8_t* fast = fast_.data();
   const bool sorted = std::is_sorted(cell_of.begin(), cell_of.end());
@@ -571,9 +567,8 @@ void NeighborList::build_with_cells(const ParticleArrays& p, const Grid& grid,
     std::copy(local_second_[ib].begin(), local_second_[ib].end(),
               second_.begin() + static_cast<std::ptrdiff_t>(at[ib]));
   });
-  std::size_t total = at.back();
   add_fast_pairs(p, grid, sorted);
-  total = first_.size();
+  const std::size_t total = first_.size();
   if (!sorted) {  // particles not in cell order: put the pairs in (i, j) order
     std::vector<std::uint64_t> key(total);
     for (std::size_t k = 0; k < total; ++k) key[k] = (std::uint64_t{first_[k]} << 32) | second_[k];

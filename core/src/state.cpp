@@ -126,9 +126,7 @@ void State::reorder(const std::vector<std::uint32_t>& order, int threads) {
   contact_history.renumber(old_to_new, threads);
   if (gas.force.size() == n) {  // the held gas forces follow their particles
     std::vector<Vec3> g(n);
-    parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t k = lo; k < hi; ++k) g[k] = gas.force[order[k]];
-    });
+    parallel_gather(gas.force.data(), order.data(), n, g.data(), threads);
     gas.force.swap(g);
   }
 }

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <numeric>
 #include <thread>
 #include <stdexcept>
 #include <string>
@@ -172,6 +174,33 @@ TEST(Parallel, TheTeamRunsEveryBlockOnceHoweverItIsCalled) {
   other.join();
   EXPECT_EQ(std::count(mine.begin(), mine.end(), 2000), 8);
   EXPECT_EQ(std::count(theirs.begin(), theirs.end(), 2000), 8);
+}
+
+// The rebuild's copies and reorders: every place written once, from the
+// right source, whatever the thread count (below and above the size at
+// which parallel_ranges starts handing out ranges).
+TEST(Parallel, GatherAndCopyWriteEveryPlaceFromItsSource) {
+  for (const std::size_t n : {std::size_t{0}, std::size_t{7}, std::size_t{1023}, std::size_t{5000}}) {
+    std::vector<double> in(n);
+    std::vector<std::uint32_t> order(n);
+    // a permutation that is not its own inverse (a gather written as a
+    // scatter would fail): k -> (k stride + 3) mod n, stride coprime to n
+    std::size_t stride = 7;
+    while (n > 0 && std::gcd(stride, n) != 1) stride += 2;
+    for (std::size_t k = 0; k < n; ++k) {
+      in[k] = 0.5 + static_cast<double>(k);
+      order[k] = static_cast<std::uint32_t>((k * stride + 3) % n);
+    }
+    for (const int threads : {1, 2, 3}) {
+      std::vector<double> gathered(n, -1), copied(n, -1);
+      parallel_gather(in.data(), order.data(), n, gathered.data(), threads);
+      parallel_copy(in.data(), n, copied.data(), threads);
+      for (std::size_t k = 0; k < n; ++k) {
+        ASSERT_EQ(gathered[k], in[order[k]]) << n << " elements, " << threads << " threads, place " << k;
+        ASSERT_EQ(copied[k], in[k]) << n << " elements, " << threads << " threads, place " << k;
+      }
+    }
+  }
 }
 
 // A child of fork() has none of the team's workers: its calls run all their

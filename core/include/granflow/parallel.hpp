@@ -47,6 +47,21 @@ void parallel_ranges(std::size_t n, int threads, F&& f) {
   });
 }
 
+// out[k] = in[k] for k in [0, n), over `threads` ranges (a rebuild's copies).
+template <class T>
+void parallel_copy(const T* in, std::size_t n, T* out, int threads) {
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) { std::copy(in + lo, in + hi, out + lo); });
+}
+
+// out[k] = in[order[k]] for k in [0, n), over `threads` ranges (a rebuild's
+// reorders: order is a permutation, so every range writes its own places).
+template <class T, class Index>
+void parallel_gather(const T* in, const Index* order, std::size_t n, T* out, int threads) {
+  parallel_ranges(n, threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) out[k] = in[order[k]];
+  });
+}
+
 // body(c) for c = 0 .. chunks-1, chunks of a size fixed apart from the
 // thread count (so that per-chunk sums are the same at any count), handed to
 // the threads in contiguous runs, as parallel_ranges hands out particles: a
