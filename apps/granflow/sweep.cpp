@@ -813,6 +813,15 @@ int cmd_sweep(const std::vector<std::string>& args, const SweepContext& context)
     std::cout << "sweep: phase diagram in " << (out / "phase_diagram.svg").string() << "\n";
     if (!keep.empty()) copy_whole(out / "phase_diagram.svg", keep / "phase_diagram.svg");
   }
+  // A stop signal that came after the last run had ended, while the files
+  // above were written (the loop no longer looks): said, not drained
+  // unseen; what was written is whole.
+  if (const int sig = signals.stop_pending()) {
+    std::cout << "sweep: stopped by signal " << sig << " after its last run had ended; sweep.csv"
+              << (shaken && classified ? " and the phase diagram are" : " is") << " complete\n"
+              << std::flush;
+    return 128 + sig;
+  }
   return any_failed ? 3 : 0;
 }
 

@@ -3,13 +3,18 @@
 // velocity, set from outside, takes it), a wrong key is named with a
 // suggestion, and a sweep runs every point of its grid, collects one CSV,
 // draws its phase diagram, and resumes without redoing a finished run.
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -326,6 +331,75 @@ TEST(Sweep, AnIgnoredHangupStaysIgnored) {
   const auto rows = csv_rows(d.path() / "sw/sweep.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1][2], "stopped (signal 15)");
+}
+
+// A stop signal that comes after the last run ended, while sweep.csv and
+// the phase diagram are written, is said and ends the sweep with its
+// status, not drained unseen. Made certain here: the sweep starts with a
+// SIGTERM blocked and pending, and every point is already kept, so the
+// sweep has no run to wait for and meets the signal only at its end.
+TEST(Sweep, AStopSignalAfterTheLastRunIsSaidNotDropped) {
+  TempDir d;
+  std::ofstream(d.path() / "bed.yaml") << kShaken;
+  const std::string grid = " --vary components.box.frequency=50,100 --vary components.box.gamma=2 --keep kept";
+  auto r = run_cli("sweep bed.yaml --output first" + grid, d.path());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  // Everything the child needs is made before fork (between fork and exec
+  // only async-signal-safe calls: this process may have threads).
+  const std::string dir = d.path().string();
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string var = *e;
+    if (var.rfind("GRANFLOW_CONFIG=", 0) != 0 && var.rfind("GRANFLOW_PLUGIN_PATH=", 0) != 0) env.push_back(var);
+  }
+  env.emplace_back("GRANFLOW_CONFIG=/nonexistent/granflow-config.yaml");
+  std::vector<char*> envp;
+  envp.reserve(env.size() + 1);
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  std::vector<std::string> args = {GRANFLOW_EXE,
+                                   "sweep",
+                                   "bed.yaml",
+                                   "--output",
+                                   "second",
+                                   "--vary",
+                                   "components.box.frequency=50,100",
+                                   "--vary",
+                                   "components.box.gamma=2",
+                                   "--keep",
+                                   "kept"};
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  sigset_t term;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    sigprocmask(SIG_BLOCK, &term, nullptr);
+    raise(SIGTERM);  // pending: execve keeps both the mask and the pending signal
+    if (chdir(dir.c_str()) != 0) _exit(90);
+    const int out = open("out", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0 || dup2(out, 1) < 0) _exit(91);
+    execve(GRANFLOW_EXE, argv.data(), envp.data());
+    _exit(92);
+  }
+  int ws = 0;
+  ASSERT_EQ(waitpid(child, &ws, 0), child);
+  const std::string out = gftest::read_file(d.path() / "out");
+  ASSERT_TRUE(WIFEXITED(ws)) << out;
+  EXPECT_EQ(WEXITSTATUS(ws), 143) << out;  // 128 + SIGTERM
+  EXPECT_NE(out.find("(2 already done)"), std::string::npos) << out;
+  EXPECT_NE(out.find("sweep: stopped by signal 15 after its last run had ended; sweep.csv and the phase diagram "
+                     "are complete"),
+            std::string::npos)
+      << out;
+  const auto rows = csv_rows(d.path() / "second/sweep.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows, csv_rows(d.path() / "first/sweep.csv"));
+  EXPECT_TRUE(fs::exists(d.path() / "second/phase_diagram.svg"));
 }
 
 // A bad value fails before any run starts, naming the point.
