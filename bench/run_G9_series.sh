@@ -5,11 +5,13 @@
 # half width gave the reference size's classification at 55 Hz Gamma 11 and
 # 130 Hz Gamma 10, docs/validation.md). One point at a time on all cores
 # (THREADS=N: on N threads), on an otherwise idle machine: about 1.1e11
-# particle-steps a point, 1.7 hours at 1.8e7 particle-steps/s on 2 threads,
-# about 14 hours for the eight. JOBS=2 THREADS=1: two points at once, one
-# thread each, each at its 1-thread rate: about 1.2x the work an hour of
-# one point on two threads (which give 1.68x one at 130 Hz,
-# docs/performance.md), but each point takes longer (about 2.5 hours).
+# particle-steps a point, about an hour on 2 threads (125 Hz: 3,352 s at
+# 3.27e7 particle-steps/s, 2026-12-24), about 8 hours for the eight.
+# JOBS=2 THREADS=1: two points at once, one thread each, each at its
+# 1-thread rate: about 1.2x the work an hour of one point on two threads
+# (which give 1.68x one at 130 Hz, docs/performance.md), but each point
+# takes longer (about 2.5 hours), more than a session on a machine that
+# does not keep its files.
 # Longer than a sitting, so: run again to continue (an unfinished point goes
 # on from its last checkpoint in $OUT, default runs/scan_G9_half), and each
 # finished point's small files go to docs/validation/results/scan_G9_half/
