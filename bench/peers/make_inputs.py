@@ -100,6 +100,24 @@ def gz_line(a):
             "variable gz equal -v_g+v_A*v_w*v_w*sin(v_w*time+v_phase)" % a.phase)
 
 
+def integrate_and_report(o):
+    """The lines both peers share from the integrator to the run: the same
+    integrator, time step, thermo output (the mean height every code's run is
+    compared by) and run length."""
+    o.append("fix integ all nve/sphere   # velocity Verlet, translation + rotation")
+    o.append("timestep ${dt}")
+    o.append("")
+    o.append("compute zbar all reduce ave z   # mean bed height, compared across codes")
+    o.append("thermo_style custom step time atoms c_zbar ke")
+    o.append("thermo_modify norm no")
+    o.append("thermo_modify format float %.10g")
+    o.append("thermo ${thevery}")
+    o.append("")
+    o.append("run ${nsteps}")
+    o.append("")
+    o.append("variable zend equal c_zbar")
+
+
 def lammps_input(a, rows, ntypes):
     o = []
     o.append("# granflow peer benchmark: LAMMPS (Debian 29 Sep 2021) input, written by bench/peers/make_inputs.py")
@@ -146,18 +164,7 @@ def lammps_input(a, rows, ntypes):
     o.append("# version); direction +z with the signed magnitude g_z(t)")
     o.append("fix grav all gravity v_gz vector 0 0 1")
     o.append("")
-    o.append("fix integ all nve/sphere   # velocity Verlet, translation + rotation")
-    o.append("timestep ${dt}")
-    o.append("")
-    o.append("compute zbar all reduce ave z   # mean bed height, compared across codes")
-    o.append("thermo_style custom step time atoms c_zbar ke")
-    o.append("thermo_modify norm no")
-    o.append("thermo_modify format float %.10g")
-    o.append("thermo ${thevery}")
-    o.append("")
-    o.append("run ${nsteps}")
-    o.append("")
-    o.append("variable zend equal c_zbar")
+    integrate_and_report(o)
     o.append("print \"GRANFLOW_PEER mean_z_end=${zend} atoms_end=$(atoms)\"")
     return "\n".join(o) + "\n"
 
@@ -211,18 +218,7 @@ def liggghts_input(a, rows, ntypes):
                      "primitive type 1 %splane ${%s%s} tangential_damping off" % (d, s, d, d, s))
     o.append("")
     o.append("fix grav all gravity v_gz vector 0 0 1")
-    o.append("fix integ all nve/sphere   # velocity Verlet, translation + rotation")
-    o.append("timestep ${dt}")
-    o.append("")
-    o.append("compute zbar all reduce ave z   # mean bed height, compared across codes")
-    o.append("thermo_style custom step time atoms c_zbar ke")
-    o.append("thermo_modify norm no")
-    o.append("thermo_modify format float %.10g")
-    o.append("thermo ${thevery}")
-    o.append("")
-    o.append("run ${nsteps}")
-    o.append("")
-    o.append("variable zend equal c_zbar")
+    integrate_and_report(o)
     o.append("variable nend equal atoms")
     o.append("print \"GRANFLOW_PEER mean_z_end=${zend} atoms_end=${nend}\"")
     return "\n".join(o) + "\n"
@@ -257,6 +253,9 @@ def main():
     a = p.parse_args()
 
     fixture = os.path.abspath(a.fixture)
+    if not os.path.isfile(fixture):
+        sys.exit("make_inputs.py: no bed file %s (--fixture FILE; the default is made by "
+                 "`bash bench/unpack_bed.sh`)" % fixture)
     natoms, ntypes, box = read_header(fixture)
     rows = params_block(a, natoms, ntypes, box, fixture)
     os.makedirs(a.out, exist_ok=True)
