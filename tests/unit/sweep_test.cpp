@@ -341,8 +341,11 @@ TEST(Sweep, AnIgnoredHangupStaysIgnored) {
 TEST(Sweep, AStopSignalAfterTheLastRunIsSaidNotDropped) {
   TempDir d;
   std::ofstream(d.path() / "bed.yaml") << kShaken;
-  const std::string grid = " --vary components.box.frequency=50,100 --vary components.box.gamma=2 --keep kept";
-  auto r = run_cli("sweep bed.yaml --output first" + grid, d.path());
+  const std::vector<std::string> grid = {
+      "--vary", "components.box.frequency=50,100", "--vary", "components.box.gamma=2", "--keep", "kept"};
+  std::string command = "sweep bed.yaml --output first";
+  for (const auto& g : grid) command += " " + g;
+  auto r = run_cli(command, d.path());
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   // Everything the child needs is made before fork (between fork and exec
   // only async-signal-safe calls: this process may have threads).
@@ -357,17 +360,8 @@ TEST(Sweep, AStopSignalAfterTheLastRunIsSaidNotDropped) {
   envp.reserve(env.size() + 1);
   for (auto& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
-  std::vector<std::string> args = {GRANFLOW_EXE,
-                                   "sweep",
-                                   "bed.yaml",
-                                   "--output",
-                                   "second",
-                                   "--vary",
-                                   "components.box.frequency=50,100",
-                                   "--vary",
-                                   "components.box.gamma=2",
-                                   "--keep",
-                                   "kept"};
+  std::vector<std::string> args = {GRANFLOW_EXE, "sweep", "bed.yaml", "--output", "second"};
+  args.insert(args.end(), grid.begin(), grid.end());
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
