@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <pthread.h>
@@ -152,7 +153,57 @@ std::atomic<bool> Team::forked_{false};
 
 }  // namespace
 
+namespace {
+
+std::atomic<bool> profiling{false};
+
+struct SiteTotals {
+  const char* file;
+  int line;
+  const char* function;
+  ParallelCallTiming t;
+};
+std::mutex totals_mutex;
+std::vector<SiteTotals> totals;  // a few dozen call sites: a linear search
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void set_parallel_profiling(bool on) { profiling.store(on, std::memory_order_relaxed); }
+bool parallel_profiling() { return profiling.load(std::memory_order_relaxed); }
+
+void reset_parallel_call_timings() {
+  const std::lock_guard<std::mutex> lock(totals_mutex);
+  totals.clear();
+}
+
+std::vector<ParallelCallTiming> parallel_call_timings() {
+  std::vector<ParallelCallTiming> out;
+  {
+    const std::lock_guard<std::mutex> lock(totals_mutex);
+    for (const auto& s : totals) {
+      out.push_back(s.t);
+      if (s.line == 0) {
+        out.back().site = "(site not known: a call through parallel_for_blocks without one)";
+        continue;
+      }
+      const char* slash = std::strrchr(s.file, '/');
+      out.back().site =
+          std::string(slash != nullptr ? slash + 1 : s.file) + ":" + std::to_string(s.line) + " (" + s.function + ")";
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.call_s > b.call_s; });
+  return out;
+}
+
 void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void* context) {
+  parallel_for_blocks(blocks, threads, body, context, CallSite("", 0, ""));
+}
+
+void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void* context, const CallSite& site) {
   if (blocks <= 0) return;
   // One slot per block, on the stack for the usual few blocks (this runs
   // several times a step: a heap allocation fewer each time), on the heap
@@ -161,22 +212,52 @@ void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void
   std::array<std::exception_ptr, kOnStack> local;
   std::vector<std::exception_ptr> many(blocks > kOnStack ? static_cast<std::size_t>(blocks) : 0);
   std::exception_ptr* errors = blocks > kOnStack ? many.data() : local.data();
+  // Timed (opt-in): each block's seconds, in the same kind of slots.
+  const bool timed = profiling.load(std::memory_order_relaxed);
+  std::array<double, kOnStack> local_s;  // (every block writes its own slot before it is read)
+  std::vector<double> many_s(timed && blocks > kOnStack ? static_cast<std::size_t>(blocks) : 0);
+  double* block_s = !timed ? nullptr : blocks > kOnStack ? many_s.data() : local_s.data();
   struct Call {
     void (*body)(void*, int);
     void* context;
     std::exception_ptr* errors;
-  } call{body, context, errors};
+    double* block_s;
+  } call{body, context, errors, block_s};
   auto guarded = [](void* c, int b) {
     auto& k = *static_cast<Call*>(c);
+    const auto t0 = k.block_s != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     try {
       k.body(k.context, b);
     } catch (...) {  // an exception must not leave a worker thread
       k.errors[b] = std::current_exception();
     }
+    if (k.block_s != nullptr) k.block_s[b] = seconds_since(t0);
   };
+  const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   threads = std::min(threads, blocks);
-  if (threads <= 1 || !Team::instance().run(blocks, threads, guarded, &call))
+  const bool on_team = threads > 1 && Team::instance().run(blocks, threads, guarded, &call);
+  if (!on_team)
     for (int b = 0; b < blocks; ++b) guarded(&call, b);
+  if (timed) {
+    const double whole = seconds_since(t0);
+    // Block b ran on thread b % threads (the caller is thread 0), or all on
+    // the caller where the team did not take the call.
+    const int team = on_team ? threads : 1;
+    std::array<double, kOnStack> per_thread{};
+    std::vector<double> more(team > kOnStack ? static_cast<std::size_t>(team) : 0);
+    double* sum = team > kOnStack ? more.data() : per_thread.data();
+    for (int b = 0; b < blocks; ++b) sum[b % team] += block_s[b];
+    const double others = team > 1 ? *std::max_element(sum + 1, sum + team) : 0.0;
+    const std::lock_guard<std::mutex> lock(totals_mutex);
+    auto it = std::find_if(totals.begin(), totals.end(), [&](const SiteTotals& s) {
+      return s.line == site.line && std::strcmp(s.file, site.file) == 0;
+    });
+    if (it == totals.end()) it = totals.insert(totals.end(), SiteTotals{site.file, site.line, site.function, {}});
+    ++it->t.calls;
+    it->t.call_s += whole;
+    it->t.caller_s += sum[0];
+    it->t.others_s += others;
+  }
   for (int b = 0; b < blocks; ++b)  // the first block's error, whichever thread ran it
     if (errors[b]) std::rethrow_exception(errors[b]);
 }

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <string_view>
 
 #include "granflow/parallel.hpp"
 #include "granflow/user_config.hpp"
@@ -409,11 +411,44 @@ void Simulation::advance(std::int64_t steps) {
   apply_pending_kick();
 }
 
+namespace {
+
+// GRANFLOW_PROFILE_PARALLEL: 1 times every parallel call of the step loop
+// by its call site into timing.txt (docs/performance.md); unset, empty or 0:
+// not.
+bool parallel_profiling_requested() {
+  const char* env = std::getenv("GRANFLOW_PROFILE_PARALLEL");
+  if (env == nullptr || *env == '\0' || std::string_view(env) == "0") return false;
+  if (std::string_view(env) == "1") return true;
+  throw InputError({}, "environment variable GRANFLOW_PROFILE_PARALLEL = '" + std::string(env) +
+                           "': expected 1 (time every parallel call of the step loop by its call site, into "
+                           "timing.txt) or 0 (not)");
+}
+
+void write_parallel_call_timings(std::ostream& f, std::int64_t steps) {
+  f << "\nparallel calls of the step loop by call site (GRANFLOW_PROFILE_PARALLEL=1; over " << steps
+    << " steps; \"call\": as its caller saw it, the caller's own blocks, and the slowest other thread's blocks, "
+       "summed over the calls):\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%10s %12s %12s %12s %12s  %s\n", "calls", "call [s]", "caller [s]", "others [s]",
+                "per call[us]", "site");
+  f << line;
+  for (const auto& t : parallel_call_timings()) {
+    std::snprintf(line, sizeof line, "%10lld %12.6f %12.6f %12.6f %12.3f  ", t.calls, t.call_s, t.caller_s, t.others_s,
+                  t.calls > 0 ? 1e6 * t.call_s / static_cast<double>(t.calls) : 0.0);
+    f << line << t.site << "\n";
+  }
+}
+
+}  // namespace
+
 fs::path Simulation::run() {
   auto t0 = std::chrono::steady_clock::now();
   leg_start_ = t0;
-  // (first: a bad GRANFLOW_PROGRESS_INTERVAL is refused before anything runs)
+  // (first: a bad GRANFLOW_PROGRESS_INTERVAL or GRANFLOW_PROFILE_PARALLEL is
+  // refused before anything runs)
   Progress progress(!options_.quiet, settings_.start_time, settings_.end_time, settings_.steps);
+  const bool profile_parallel = parallel_profiling_requested();
   if (!options_.restart.empty()) {
     continuing_run_ = true;
     restore(options_.restart);  // instead of setup, settling and the output at t0, which the first run did
@@ -432,6 +467,10 @@ fs::path Simulation::run() {
   const std::int64_t first_step = step_;
   last_checkpoint_wall_ = std::chrono::steady_clock::now();
   const auto loop_start = std::chrono::steady_clock::now();
+  if (profile_parallel) {  // (the step loop's calls only: not setup's or settling's)
+    reset_parallel_call_timings();
+    set_parallel_profiling(true);
+  }
   progress.begin(state_.particles.size(), first_step);  // (a restart's rate counts from its checkpoint)
   while (step_ < settings_.steps) {
     step_once();
@@ -471,6 +510,10 @@ fs::path Simulation::run() {
                   "earlier legs' time)\n",
                   wall);
   f << "\n" << settle_summary_ << perf << legs;
+  if (profile_parallel) {
+    set_parallel_profiling(false);
+    write_parallel_call_timings(f, settings_.steps - first_step);
+  }
   if (!options_.quiet) {
     std::cout << "\nwhere the time went (" << settings_.steps << " steps, " << state_.particles.size() << " particles, "
               << wall << " s wall):\n";

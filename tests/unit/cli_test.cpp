@@ -221,6 +221,42 @@ TEST(Cli, ProgressLinesArePlainWhenNotATerminalAndOffWhenQuiet) {
   EXPECT_FALSE(fs::exists(d.path() / "b")) << "refused before anything was written";
 }
 
+// GRANFLOW_PROFILE_PARALLEL=1 adds the step loop's parallel calls, by call
+// site, to timing.txt; unset, no table; another value is refused before
+// anything is written.
+TEST(Cli, ParallelProfilingWritesTheCallSitesIntoTimingAndABadValueIsRefused) {
+  TempDir d;
+  const std::string scene = (gftest::source_dir() / "scenarios/examples/fountain.yaml").string();
+  ::setenv("GRANFLOW_PROFILE_PARALLEL", "1", 1);
+  CliResult on = run_cli("run --quiet --threads 2 --output on '" + scene + "'", d.path());
+  ::setenv("GRANFLOW_PROFILE_PARALLEL", "yes", 1);
+  CliResult bad = run_cli("run --quiet --output b '" + scene + "'", d.path());
+  ::unsetenv("GRANFLOW_PROFILE_PARALLEL");
+  CliResult off = run_cli("run --quiet --threads 2 --output off '" + scene + "'", d.path());
+  ASSERT_EQ(on.status, 0) << on.err;
+  ASSERT_EQ(off.status, 0) << off.err;
+  const std::string timing = gftest::read_file(d.path() / "on/timing.txt");
+  const auto table = timing.find("parallel calls of the step loop by call site (GRANFLOW_PROFILE_PARALLEL=1; over ");
+  ASSERT_NE(table, std::string::npos) << timing;
+  // the integrator plugin's particle loop (through parallel_ranges): its own
+  // file, line and function, once per call of the integrator (the sum of its
+  // rows in the component table above)
+  long long integrator_calls = 0;
+  const std::regex row(R"(\nintegrator +velocity_verlet +[a-z_]+ +([0-9]+) )");
+  for (auto it = std::sregex_iterator(timing.begin(), timing.end(), row); it != std::sregex_iterator(); ++it)
+    integrator_calls += std::stoll((*it)[1].str());
+  EXPECT_GT(integrator_calls, 4000) << timing;
+  std::smatch site;
+  const std::string calls = timing.substr(table);
+  ASSERT_TRUE(std::regex_search(calls, site, std::regex(R"(\n +([0-9]+) .* velocity_verlet\.cpp:[0-9]+ \(run\)\n)")))
+      << timing;
+  EXPECT_EQ(std::stoll(site[1].str()), integrator_calls) << timing;
+  EXPECT_EQ(gftest::read_file(d.path() / "off/timing.txt").find("parallel calls"), std::string::npos);
+  expect_clean_failure(bad, "bad GRANFLOW_PROFILE_PARALLEL");
+  EXPECT_NE(bad.err.find("GRANFLOW_PROFILE_PARALLEL = 'yes': expected 1"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(d.path() / "b")) << "refused before anything was written";
+}
+
 // A restarted run's progress counts its rate and time left from the
 // checkpoint's step, not from step 0 (which claimed 20x the real rate).
 TEST(Progress, RateOfARestartedRunCountsFromItsFirstStep) {

@@ -230,3 +230,43 @@ TEST(Parallel, AForkedChildRunsItsCallsItself) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(std::count(warm.begin(), warm.end(), 1), 4);
 }
+
+// The opt-in timing of parallel calls: each call counted at its own call
+// site, the caller's blocks (block 0, 2 ms of spinning) and the other
+// thread's (block 1, 6 ms) each summed where they ran; a call the team does
+// not take (one thread) is all the caller's. Lower bounds only (a block
+// spins until its time has passed, so a busy machine only lengthens them);
+// swapped sums would give the other thread 20 ms where it must have 60.
+TEST(Parallel, ProfilingSumsEachCallSitesBlocksOnTheThreadThatRanThem) {
+  auto spin = [](double s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < s) {}
+  };
+  reset_parallel_call_timings();
+  set_parallel_profiling(true);
+  for (int k = 0; k < 10; ++k) parallel_blocks(2, 2, [&](int b) { spin(b == 0 ? 0.002 : 0.006); });
+  const int two_line = __LINE__ - 1;
+  for (int k = 0; k < 3; ++k) parallel_blocks(2, 1, [&](int b) { spin(b == 0 ? 0.002 : 0.006); });
+  const int one_line = __LINE__ - 1;
+  set_parallel_profiling(false);
+  parallel_blocks(2, 2, [&](int) {});  // not timed
+  const auto timings = parallel_call_timings();
+  reset_parallel_call_timings();
+  ASSERT_EQ(timings.size(), 2u);
+  auto at = [&](int line) {
+    const std::string key = "parallel_test.cpp:" + std::to_string(line) + " (";
+    const auto it = std::find_if(timings.begin(), timings.end(),
+                                 [&](const ParallelCallTiming& t) { return t.site.find(key) != std::string::npos; });
+    return it == timings.end() ? ParallelCallTiming{} : *it;
+  };
+  const auto two = at(two_line), one = at(one_line);
+  EXPECT_GE(timings[0].call_s, timings[1].call_s);  // the most time first
+  EXPECT_EQ(two.calls, 10);
+  EXPECT_GE(two.caller_s, 10 * 0.002);
+  EXPECT_GE(two.others_s, 10 * 0.006);
+  EXPECT_GE(two.call_s, two.others_s);
+  EXPECT_EQ(one.calls, 3);
+  EXPECT_GE(one.caller_s, 3 * 0.008);
+  EXPECT_EQ(one.others_s, 0.0);
+  EXPECT_GE(one.call_s, one.caller_s);
+}
