@@ -101,6 +101,13 @@ std::int64_t CheckpointReader::integer(const std::string& key) const {
   if (v.size() != 1) throw error("'" + prefix_ + key + "' holds " + std::to_string(v.size()) + " values, expected 1");
   return v[0];
 }
+std::int64_t CheckpointReader::count(const std::string& key, std::int64_t lowest) const {
+  const std::int64_t v = integer(key);
+  if (v < lowest || v > kCheckpointMaxCount)
+    throw error("'" + prefix_ + key + "' is " + std::to_string(v) + "; a count a run makes lies between " +
+                std::to_string(lowest) + " and 2^62 (a damaged checkpoint?)");
+  return v;
+}
 void CheckpointReader::require_set(const std::string& key, const std::string& why) const {
   if (!flag(key)) throw error("'" + prefix_ + key + "' is not set, but " + why + " (a damaged checkpoint?)");
 }

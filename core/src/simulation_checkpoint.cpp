@@ -392,7 +392,7 @@ void Simulation::restore(const fs::path& file) {
     }
     std::copy(id.begin(), id.end(), P.id());
   }
-  state_.next_id = core.integer("particles/next_id");
+  state_.next_id = core.count("particles/next_id");
 
   {
     const auto names = lines(core.text("walls/names"));
@@ -419,7 +419,16 @@ void Simulation::restore(const fs::path& file) {
       wall.velocity = Vec3(wv[3 * k], wv[3 * k + 1], wv[3 * k + 2]);
     }
     state_.wall_history = core.numbers("walls/history");
-    state_.wall_history_width = static_cast<int>(core.integer("walls/history_width"));
+    // (State::reorder moves the rows by this width; the wall contact loop
+    // starts a history of its own width only when the two disagree)
+    const std::int64_t width = core.integer("walls/history_width");
+    if (width < 0 || width > 64 ||
+        (!state_.wall_history.empty() &&
+         state_.wall_history.size() != n * names.size() * static_cast<std::size_t>(width)))
+      throw core.error("the wall history (" + std::to_string(state_.wall_history.size()) + " values, " +
+                       std::to_string(width) + " per particle and wall) does not fit " + std::to_string(n) +
+                       " particles and " + std::to_string(names.size()) + " walls");
+    state_.wall_history_width = static_cast<int>(width);
     const auto& bits = core.integers("walls/contacts");
     // (a bit per wall a particle touches: the contact loops index the history by it)
     const std::uint64_t all = names.size() >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << names.size()) - 1;
@@ -479,7 +488,7 @@ void Simulation::restore(const fs::path& file) {
           throw core.error("a neighbour half-skin lies outside [skin/2, 8 skin] (skin " + number_text(skin) + " m)");
     }
     state_.neighbors.restore(core.number("neighbors/skin"), core.number("neighbors/skin_fraction"),
-                             core.integer("neighbors/builds"), std::move(first), std::move(second), std::move(x),
+                             core.count("neighbors/builds"), std::move(first), std::move(second), std::move(x),
                              std::move(half_skins), n);
   }
   {

@@ -8,6 +8,8 @@
 
 #include <cstring>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "granflow/checkpoint.hpp"
 #include "test_support.hpp"
@@ -424,10 +426,10 @@ TEST(CheckpointComponents, ValuesNoRunWritesAreRefusedNamingTheCheckpoint) {
   fs::copy_file(good, file, fs::copy_options::overwrite_existing);
   set_integer(file, "components/004/samples", INT64_MAX);
   e = restart_error(d, file);
-  EXPECT_NE(e.find("damaged.h5: component 'walls' (wall_contacts): 'samples' (9223372036854775807) and 'last_step' "),
+  EXPECT_NE(e.find("damaged.h5: component 'walls' (wall_contacts): 'components/004/samples' is 9223372036854775807; a "
+                   "count a run makes lies between 0 and 2^62 (a damaged checkpoint?)"),
             std::string::npos)
       << e;
-  EXPECT_NE(e.find("must be counts from 0 to 2^62"), std::string::npos) << e;
 
   fs::copy_file(good, file, fs::copy_options::overwrite_existing);
   {
@@ -446,6 +448,89 @@ TEST(CheckpointComponents, ValuesNoRunWritesAreRefusedNamingTheCheckpoint) {
   e = restart_error(d, file);
   EXPECT_NE(e.find("damaged.h5: component 'walls' (wall_contacts): the checkpoint's totals per wall (contact_time, "
                    "clearance_min, contacts_max, last_contacts: 2, 6, 6, 6 values) do not fit the 6 walls it watches"),
+            std::string::npos)
+      << e;
+}
+
+// CheckpointReader::count: what a run counts (steps, rows, calls) lies
+// between 0 (or -1, "not yet") and 2^62, so that adding to it cannot
+// overflow; the reader refuses anything else, naming the value.
+TEST(CheckpointReader, CountsOutsideWhatARunMakesAreRefused) {
+  CheckpointData data;
+  CheckpointWriter w(data, "components/003/");
+  w.put("steps", std::int64_t{12});
+  w.put("never", std::int64_t{-1});
+  w.put("huge", INT64_MAX);
+  w.put("negative", std::int64_t{-2});
+  w.put("largest", kCheckpointMaxCount);
+  const CheckpointReader r(data, "components/003/", "c.h5", "component 'gas' (compressible_gas)");
+  EXPECT_EQ(r.count("steps"), 12);
+  EXPECT_EQ(r.count("never", -1), -1);
+  EXPECT_EQ(r.count("largest"), kCheckpointMaxCount);
+  try {
+    r.count("huge");
+    ADD_FAILURE() << "a count of 2^63 - 1 was taken";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "c.h5: component 'gas' (compressible_gas): 'components/003/huge' is 9223372036854775807; a count a run "
+        "makes lies between 0 and 2^62 (a damaged checkpoint?)");
+  }
+  EXPECT_THROW(r.count("never"), InputError);
+  EXPECT_THROW(r.count("negative", -1), InputError);
+}
+
+// The counters of the gas solver, the HDF5 writer and the segregation
+// analysis (the fuzzer found the gas step count at 2^63 - 1: a signed
+// overflow at the next gas step, tests/fuzz/known-restore/gas-steps-overflow)
+// and the wall history's width: refused at the restart naming the checkpoint.
+TEST(CheckpointComponents, CountersARunCouldNotAddToAreRefused) {
+  TempDir d;
+  std::string scene = kScene;
+  scene.replace(scene.find("end_time: 1e-4 s"), 16, "end_time: 4e-5 s, checkpoint: {every: 20}");
+  scene.replace(scene.find("glass: {"), 0, "bronze: {density: 8900 kg/m^3}, ");
+  scene.replace(scene.find("[{species: glass"), 1, "[{species: bronze, count: 3, radius: 50 um}, ");
+  scene +=
+      "  gas: {type: compressible_gas, every: 5, dimensions: 2, lo: [0, 0, 0], hi: [1 mm, 1 mm, 1 mm], "
+      "cells: [2, 1, 2]}\n"
+      "  drag: {type: ergun_wen_yu}\n"
+      "  seg: {type: segregation, every: 5}\n"
+      "  snapshots: {type: hdf5, every: 10}\n";
+  const fs::path yaml = d.write("scene.yaml", scene);
+  const auto run = gftest::run_cli("run --quiet '" + yaml.string() + "' --output '" + (d.path() / "a").string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const fs::path good = d.path() / "a" / "checkpoint_0000000020.h5", file = d.path() / "a" / "damaged.h5";
+  const CheckpointData data = read_checkpoint_file(good.string());
+  auto key_ending = [&](const std::string& tail) {
+    for (const auto& [key, value] : data)
+      if (key.size() > tail.size() && key.compare(key.size() - tail.size(), tail.size(), tail) == 0) return key;
+    ADD_FAILURE() << "no " << tail;
+    return std::string();
+  };
+  for (const auto& [tail, v] : std::vector<std::pair<std::string, std::int64_t>>{{"/gas_steps", INT64_MAX},
+                                                                                 {"/calls", -1},
+                                                                                 {"/rows", INT64_MAX},
+                                                                                 {"/last_row_step", -2},
+                                                                                 {"/last_step", INT64_MAX}}) {
+    const std::string key = key_ending(tail);
+    fs::copy_file(good, file, fs::copy_options::overwrite_existing);
+    set_integer(file, key.c_str(), v);
+    const std::string e = restart_error(d, file);
+    EXPECT_NE(e.find("damaged.h5: component '"), std::string::npos) << e;
+    EXPECT_NE(e.find("'" + key + "' is " + std::to_string(v) + "; a count a run makes lies between"), std::string::npos)
+        << e;
+  }
+  fs::copy_file(good, file, fs::copy_options::overwrite_existing);
+  set_integer(file, key_ending("/last_position").c_str(), 7);
+  std::string e = restart_error(d, file);
+  EXPECT_NE(e.find("(segregation): a segregation position of 7 (0 mixed, 1 bottom, 2 middle, 3 top)"),
+            std::string::npos)
+      << e;
+  fs::copy_file(good, file, fs::copy_options::overwrite_existing);
+  set_integer(file, "walls/history_width", 2);
+  e = restart_error(d, file);
+  EXPECT_NE(e.find("damaged.h5: the wall history (144 values, 2 per particle and wall) does not fit 8 particles and 6 "
+                   "walls"),
             std::string::npos)
       << e;
 }

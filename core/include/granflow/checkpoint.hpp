@@ -8,7 +8,7 @@
 // values in its own group:
 //
 //   void save(CheckpointWriter& w) override { w.put("rows", rows_); w.put("last_energy", last_ek_); }
-//   void load(const CheckpointReader& r) override { rows_ = r.integer("rows"); last_ek_ = r.number("last_energy"); }
+//   void load(const CheckpointReader& r) override { rows_ = r.count("rows"); last_ek_ = r.number("last_energy"); }
 //
 // A value that load asks for and the checkpoint lacks is an input error that
 // names the checkpoint file, the component and the value.
@@ -59,6 +59,10 @@ class CheckpointWriter {
   std::string prefix_;
 };
 
+// The largest count a checkpoint may hold: far beyond any run (2^62 steps
+// of 1 ns are 146 years), far enough below 2^63 that adding to it is safe.
+inline constexpr std::int64_t kCheckpointMaxCount = std::int64_t{1} << 62;
+
 class CheckpointReader {
  public:
   // `file` and `owner` ("component 'series' (scalar_series)") name the source in errors.
@@ -74,6 +78,10 @@ class CheckpointReader {
   double number(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;
   bool flag(const std::string& key) const { return integer(key) != 0; }
+  // A count a run makes (steps, rows, calls), from `lowest` (-1 for "not
+  // yet") to kCheckpointMaxCount: anything else is an error saying so, so
+  // that the count cannot overflow when the run adds to it.
+  std::int64_t count(const std::string& key, std::int64_t lowest = 0) const;
   // A flag every checkpoint of the component has set (an insertion's
   // "inserted": checkpoints are taken after setup inserts): an error if not.
   void require_set(const std::string& key, const std::string& why) const;

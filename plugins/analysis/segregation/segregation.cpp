@@ -199,10 +199,15 @@ class Segregation final : public Component {
     const auto& pos = r.integers("history_position");
     if (m.size() != t.size() || pos.size() != t.size())
       throw r.error("the segregation history's arrays differ in length");
+    auto position = [&](std::int64_t v) {
+      if (v < 0 || v > static_cast<std::int64_t>(seg::Position::top))
+        throw r.error("a segregation position of " + std::to_string(v) + " (0 mixed, 1 bottom, 2 middle, 3 top)");
+      return static_cast<seg::Position>(v);
+    };
     history_.clear();
-    for (std::size_t k = 0; k < t.size(); ++k) history_.push_back({t[k], m[k], static_cast<seg::Position>(pos[k])});
-    last_step_ = r.integer("last_step");
-    last_.position = static_cast<seg::Position>(r.integer("last_position"));
+    for (std::size_t k = 0; k < t.size(); ++k) history_.push_back({t[k], m[k], position(pos[k])});
+    last_step_ = r.count("last_step", -1);
+    last_.position = position(r.integer("last_position"));
     last_.mixing_index = r.number("last_mixing_index");
     last_.mean_height = r.numbers("last_mean_height");
   }

@@ -73,13 +73,9 @@ class WallContacts final : public Component {
     clearance_min_ = r.numbers("clearance_min");
     peak_ = r.integers("contacts_max");
     last_ = r.integers("last_contacts");
-    samples_ = r.integer("samples");
-    last_step_ = r.integer("last_step");
-    // (counts a run makes: the next sample adds one, the next interval subtracts the step)
-    constexpr std::int64_t kMax = std::int64_t{1} << 62;
-    if (samples_ < 0 || samples_ > kMax || last_step_ < 0 || last_step_ > kMax)
-      throw r.error("'samples' (" + std::to_string(samples_) + ") and 'last_step' (" + std::to_string(last_step_) +
-                    ") must be counts from 0 to 2^62");
+    // (the next sample adds one to the count, the next interval subtracts the step)
+    samples_ = r.count("samples");
+    last_step_ = r.count("last_step");
     loaded_ = true;
     checkpoint_ = r.file();
   }

@@ -190,7 +190,7 @@ class CompressibleGas final : public Component {
     u_ = r.numbers("face_velocity");
     if (u_.size() != faces_.size()) throw r.error("the gas solver's arrays do not fit this grid");
     mass_initialised_ = r.flag("mass_initialised");
-    steps_ = r.integer("gas_steps");
+    steps_ = r.count("gas_steps");
     outward_ = r.numbers("plate_velocity");
     mass_through_plates_ = r.number("mass_through_plates");
   }

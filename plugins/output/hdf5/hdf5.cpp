@@ -228,10 +228,10 @@ class Hdf5Writer final : public Component {
     w.put("snapshot_grid", g);
   }
   void load(const CheckpointReader& r) override {
-    calls_ = r.integer("calls");
-    rows_ = static_cast<hsize_t>(r.integer("rows"));
-    last_snapshot_step_ = r.integer("last_snapshot_step");
-    last_row_step_ = r.integer("last_row_step");
+    calls_ = r.count("calls");
+    rows_ = static_cast<hsize_t>(r.count("rows"));
+    last_snapshot_step_ = r.count("last_snapshot_step", -1);
+    last_row_step_ = r.count("last_row_step", -1);
     const auto& t = r.numbers("snapshot_time");
     const auto &n = r.integers("snapshot_particles"), &g = r.integers("snapshot_grid");
     if (n.size() != t.size() || g.size() != t.size()) throw r.error("the snapshot records have different lengths");
