@@ -173,7 +173,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 void set_parallel_profiling(bool on) { profiling.store(on, std::memory_order_relaxed); }
-bool parallel_profiling() { return profiling.load(std::memory_order_relaxed); }
 
 void reset_parallel_call_timings() {
   const std::lock_guard<std::mutex> lock(totals_mutex);
@@ -243,11 +242,9 @@ void parallel_for_blocks(int blocks, int threads, void (*body)(void*, int), void
     // Block b ran on thread b % threads (the caller is thread 0), or all on
     // the caller where the team did not take the call.
     const int team = on_team ? threads : 1;
-    std::array<double, kOnStack> per_thread{};
-    std::vector<double> more(team > kOnStack ? static_cast<std::size_t>(team) : 0);
-    double* sum = team > kOnStack ? more.data() : per_thread.data();
-    for (int b = 0; b < blocks; ++b) sum[b % team] += block_s[b];
-    const double others = team > 1 ? *std::max_element(sum + 1, sum + team) : 0.0;
+    std::vector<double> sum(static_cast<std::size_t>(team), 0.0);  // (opt-in: an allocation is no matter)
+    for (int b = 0; b < blocks; ++b) sum[static_cast<std::size_t>(b % team)] += block_s[b];
+    const double others = team > 1 ? *std::max_element(sum.begin() + 1, sum.end()) : 0.0;
     const std::lock_guard<std::mutex> lock(totals_mutex);
     auto it = std::find_if(totals.begin(), totals.end(), [&](const SiteTotals& s) {
       return s.line == site.line && std::strcmp(s.file, site.file) == 0;

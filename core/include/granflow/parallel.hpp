@@ -51,14 +51,14 @@ void parallel_blocks(int blocks, int threads, F&& f, const CallSite& site = {}) 
 // variable GRANFLOW_PROFILE_PARALLEL=1 makes `granflow run` turn it on and
 // write the table into timing.txt): how long each call took as its caller
 // saw it, the caller's own blocks, and the slowest other thread's blocks,
-// summed over the calls. Off, a call pays one relaxed load.
+// summed over the calls. Off, a call pays one relaxed load and two untaken
+// branches a block and two a call.
 struct ParallelCallTiming {
   std::string site;  // file:line (function) of the call
   long long calls = 0;
   double call_s = 0, caller_s = 0, others_s = 0;
 };
 void set_parallel_profiling(bool on);
-bool parallel_profiling();
 void reset_parallel_call_timings();
 std::vector<ParallelCallTiming> parallel_call_timings();  // the most time first
 
