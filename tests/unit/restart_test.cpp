@@ -335,6 +335,44 @@ TEST(RestartRefuses, BadCheckpointsWithAClearErrorAndDamageNothing) {
   EXPECT_EQ(run_cli("run " + q(file) + " --restart").status, 2);
 }
 
+// A restart into a folder whose particles.h5 is not the one the run had
+// written at the checkpoint (another run's, shorter; or one missing a
+// snapshot the checkpoint lists) is refused before any file changes: the
+// writer would otherwise cut or pad that file to the checkpoint's counts.
+TEST(RestartRefuses, AParticlesFileThatIsNotTheRunsOwnIsLeftAsItWas) {
+  TempDir d;
+  const fs::path file = d.write("scene.yaml", scene(1));
+  const fs::path a = d.path() / "a", c = d.path() / "c", e = d.path() / "e";
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + " --output " + q(a)).status, 0);
+  // c: a shorter run's particles.h5 (300 steps), beside a's series.csv (so that only the HDF5 file differs).
+  ASSERT_EQ(run_cli("run --quiet " + q(file) + " --set simulation.end_time=6.24e-4 --output " + q(c)).status, 0);
+  fs::copy_file(a / "series.csv", c / "series.csv", fs::copy_options::overwrite_existing);
+  // e: a's folder with one snapshot removed.
+  fs::copy(a, e);
+  {
+    hid_t f = H5Fopen((e / "particles.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "snapshots/000001", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  auto files = [](const fs::path& dir) {
+    std::map<std::string, std::string> all;
+    for (const auto& x : fs::directory_iterator(dir)) all[x.path().filename()] = gftest::read_file(x.path());
+    return all;
+  };
+  const auto c_before = files(c), e_before = files(e);
+  expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(a / ckpt(900)) + " --output " + q(c)), "shorter",
+                 "component 'h5' (hdf5): " + (c / "particles.h5").string() +
+                     " holds 61 series rows, the checkpoint counts 181: not the file this run had written at "
+                     "the checkpoint; a restart continues the run's own files; give its folder with "
+                     "--output DIR");
+  expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(a / ckpt(900)) + " --output " + q(e)),
+                 "a snapshot missing",
+                 (e / "particles.h5").string() + " lacks snapshot 000001 that the checkpoint lists");
+  EXPECT_TRUE(c_before == files(c)) << "a refused restart changed the folder";
+  EXPECT_TRUE(e_before == files(e)) << "a refused restart changed the folder";
+}
+
 // A restart from the checkpoint at the end finishes again to the same files.
 TEST(RestartRefuses, NothingIsLeftToRunFromTheLastCheckpoint) {
   TempDir d;

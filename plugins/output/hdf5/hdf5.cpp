@@ -237,6 +237,7 @@ class Hdf5Writer final : public Component {
     if (n.size() != t.size() || g.size() != t.size()) throw r.error("the snapshot records have different lengths");
     snapshots_written_.clear();
     for (std::size_t k = 0; k < t.size(); ++k) {
+      if (n[k] < 0) throw r.error("a snapshot of " + std::to_string(n[k]) + " particles");
       char name[32];
       std::snprintf(name, sizeof name, "%06lld", static_cast<long long>(k));
       snapshots_written_.push_back({name, t[k], static_cast<std::size_t>(n[k]), g[k] != 0});
@@ -251,9 +252,46 @@ class Hdf5Writer final : public Component {
                     " is missing or not an HDF5 file: a restart continues the run's own files; give "
                     "its folder with --output DIR");
     }
+    holds_what_the_checkpoint_counts(r, p);
   }
 
  private:
+  // The file must hold at least the series rows and every snapshot the
+  // checkpoint counts (another run's file in the folder would be cut or
+  // padded to them at the first call): checked, read-only, before any
+  // component changes a file.
+  void holds_what_the_checkpoint_counts(const CheckpointReader& r, const fs::path& p) const {
+    auto not_this_runs = [&](const std::string& what) {
+      H5Eclear2(H5E_DEFAULT);
+      return r.error(p.string() + " " + what +
+                     ": not the file this run had written at the checkpoint; a restart continues the run's own "
+                     "files; give its folder with --output DIR");
+    };
+    Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_file_locking(fapl, false, true);
+    const Id f(H5Fopen(p.c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
+    if (!f.valid()) throw not_this_runs("cannot be opened");
+    auto exists = [&](const std::string& path) {
+      const htri_t e = H5Lexists(f, path.c_str(), H5P_DEFAULT);
+      H5Eclear2(H5E_DEFAULT);  // (a missing group on the way is an error in some versions)
+      return e > 0;
+    };
+    hsize_t have = 0;
+    if (exists("series") && exists("series/time")) {
+      const Id ds(H5Dopen2(f, "series/time", H5P_DEFAULT), H5Dclose);
+      const Id space(ds.valid() ? H5Dget_space(ds) : H5I_INVALID_HID, H5Sclose);
+      if (!space.valid() || H5Sget_simple_extent_ndims(space) != 1) throw not_this_runs("has no series of times");
+      H5Sget_simple_extent_dims(space, &have, nullptr);
+    }
+    if (have < rows_)
+      throw not_this_runs("holds " + std::to_string(have) + " series rows, the checkpoint counts " +
+                          std::to_string(rows_));
+    for (const auto& s : snapshots_written_)
+      if (!(exists("snapshots") && exists("snapshots/" + s.name)) ||
+          (s.grid && !(exists("grid") && exists("grid/" + s.name))))
+        throw not_this_runs("lacks snapshot " + s.name + " that the checkpoint lists");
+  }
+
   // A restarted run: the file as it was at the checkpoint (see load()).
   void reopen(const RunContext& ctx) {
     resume_ = false;
