@@ -80,6 +80,10 @@ const char* kind_name(CheckpointValue::Kind k) {
 InputError CheckpointReader::error(const std::string& message) const {
   return InputError(SourceLocation{file_, 0, 0}, (owner_.empty() ? "" : owner_ + ": ") + message);
 }
+InputError CheckpointReader::not_the_runs_file(const std::filesystem::path& file, const std::string& problem) const {
+  return error(file.string() + " " + problem +
+               ": a restart continues the run's own files; give its folder with --output DIR");
+}
 bool CheckpointReader::has(const std::string& key) const { return data_.count(prefix_ + key) > 0; }
 const CheckpointValue& CheckpointReader::get(const std::string& key, CheckpointValue::Kind kind) const {
   auto it = data_.find(prefix_ + key);

@@ -255,18 +255,20 @@ void expect_refused(const CliResult& r, const std::string& what, const std::stri
   EXPECT_NE(r.err.find(message), std::string::npos) << what << ": " << r.err;
 }
 
+// Every file in a run folder, by name, with its bytes: a refused restart must leave them as they were.
+std::map<std::string, std::string> folder_bytes(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename()] = gftest::read_file(e.path());
+  return files;
+}
+
 TEST(RestartRefuses, BadCheckpointsWithAClearErrorAndDamageNothing) {
   TempDir d;
   const fs::path file = d.write("scene.yaml", scene(1));
   const fs::path a = d.path() / "a";
   ASSERT_EQ(run_cli("run --quiet " + q(file) + " --output " + q(a)).status, 0);
   const fs::path good = a / ckpt(1200);
-  auto snapshot = [&] {
-    std::map<std::string, std::string> files;
-    for (const auto& e : fs::directory_iterator(a)) files[e.path().filename()] = gftest::read_file(e.path());
-    return files;
-  };
-  const auto before = snapshot();
+  const auto before = folder_bytes(a);
 
   // Truncated: the first half of a good checkpoint.
   {
@@ -330,7 +332,7 @@ TEST(RestartRefuses, BadCheckpointsWithAClearErrorAndDamageNothing) {
     expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(copy) + " --output " + q(a)), "clock/wall",
                    "clock/wall, the wall seconds of the run's earlier legs, must be a finite number >= 0");
   }
-  EXPECT_TRUE(before == snapshot()) << "a refused restart changed the run's folder";
+  EXPECT_TRUE(before == folder_bytes(a)) << "a refused restart changed the run's folder";
   // --restart needs its argument.
   EXPECT_EQ(run_cli("run " + q(file) + " --restart").status, 2);
 }
@@ -355,22 +357,17 @@ TEST(RestartRefuses, AParticlesFileThatIsNotTheRunsOwnIsLeftAsItWas) {
     ASSERT_GE(H5Ldelete(f, "snapshots/000001", H5P_DEFAULT), 0);
     H5Fclose(f);
   }
-  auto files = [](const fs::path& dir) {
-    std::map<std::string, std::string> all;
-    for (const auto& x : fs::directory_iterator(dir)) all[x.path().filename()] = gftest::read_file(x.path());
-    return all;
-  };
-  const auto c_before = files(c), e_before = files(e);
+  const auto c_before = folder_bytes(c), e_before = folder_bytes(e);
   expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(a / ckpt(900)) + " --output " + q(c)), "shorter",
                  "component 'h5' (hdf5): " + (c / "particles.h5").string() +
-                     " holds 61 series rows, the checkpoint counts 181: not the file this run had written at "
-                     "the checkpoint; a restart continues the run's own files; give its folder with "
+                     " holds 61 series rows, the checkpoint counts 181, not what this run had written at "
+                     "the checkpoint: a restart continues the run's own files; give its folder with "
                      "--output DIR");
   expect_refused(run_cli("run --quiet " + q(file) + " --restart " + q(a / ckpt(900)) + " --output " + q(e)),
                  "a snapshot missing",
                  (e / "particles.h5").string() + " lacks snapshot 000001 that the checkpoint lists");
-  EXPECT_TRUE(c_before == files(c)) << "a refused restart changed the folder";
-  EXPECT_TRUE(e_before == files(e)) << "a refused restart changed the folder";
+  EXPECT_TRUE(c_before == folder_bytes(c)) << "a refused restart changed the folder";
+  EXPECT_TRUE(e_before == folder_bytes(e)) << "a refused restart changed the folder";
 }
 
 // A restart from the checkpoint at the end finishes again to the same files.

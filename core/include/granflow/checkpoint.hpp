@@ -92,6 +92,10 @@ class CheckpointReader {
   const std::vector<std::uint8_t>& bytes(const std::string& key) const;
   // An InputError naming the checkpoint file and the owner.
   InputError error(const std::string& message) const;
+  // The error for an output file in the restart's folder that is not the one
+  // this run had written at the checkpoint: "FILE PROBLEM: a restart
+  // continues the run's own files; give its folder with --output DIR".
+  InputError not_the_runs_file(const std::filesystem::path& file, const std::string& problem) const;
   const std::string& file() const { return file_; }
   const std::filesystem::path& output_dir() const { return output_dir_; }
 

@@ -263,9 +263,7 @@ class Hdf5Writer final : public Component {
   void holds_what_the_checkpoint_counts(const CheckpointReader& r, const fs::path& p) const {
     auto not_this_runs = [&](const std::string& what) {
       H5Eclear2(H5E_DEFAULT);
-      return r.error(p.string() + " " + what +
-                     ": not the file this run had written at the checkpoint; a restart continues the run's own "
-                     "files; give its folder with --output DIR");
+      return r.not_the_runs_file(p, what + ", not what this run had written at the checkpoint");
     };
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     H5Pset_file_locking(fapl, false, true);
@@ -273,11 +271,11 @@ class Hdf5Writer final : public Component {
     if (!f.valid()) throw not_this_runs("cannot be opened");
     auto exists = [&](const std::string& path) {
       const htri_t e = H5Lexists(f, path.c_str(), H5P_DEFAULT);
-      H5Eclear2(H5E_DEFAULT);  // (a missing group on the way is an error in some versions)
+      H5Eclear2(H5E_DEFAULT);  // (a missing group on the way is an error, not false)
       return e > 0;
     };
     hsize_t have = 0;
-    if (exists("series") && exists("series/time")) {
+    if (exists("series/time")) {
       const Id ds(H5Dopen2(f, "series/time", H5P_DEFAULT), H5Dclose);
       const Id space(ds.valid() ? H5Dget_space(ds) : H5I_INVALID_HID, H5Sclose);
       if (!space.valid() || H5Sget_simple_extent_ndims(space) != 1) throw not_this_runs("has no series of times");
@@ -287,8 +285,7 @@ class Hdf5Writer final : public Component {
       throw not_this_runs("holds " + std::to_string(have) + " series rows, the checkpoint counts " +
                           std::to_string(rows_));
     for (const auto& s : snapshots_written_)
-      if (!(exists("snapshots") && exists("snapshots/" + s.name)) ||
-          (s.grid && !(exists("grid") && exists("grid/" + s.name))))
+      if (!exists("snapshots/" + s.name) || (s.grid && !exists("grid/" + s.name)))
         throw not_this_runs("lacks snapshot " + s.name + " that the checkpoint lists");
   }
 

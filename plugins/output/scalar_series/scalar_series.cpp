@@ -120,11 +120,9 @@ class ScalarSeries final : public Component {
     std::error_code ec;
     const auto size = fs::file_size(p, ec);
     if (ec || size < static_cast<std::uintmax_t>(bytes))
-      throw r.error(p.string() +
-                    (ec ? " is missing"
-                        : " is shorter than at the checkpoint (" + std::to_string(size) + " < " +
-                              std::to_string(bytes) + " bytes)") +
-                    ": a restart continues the run's own files; give its folder with --output DIR");
+      throw r.not_the_runs_file(p, ec ? "is missing"
+                                      : "is shorter than at the checkpoint (" + std::to_string(size) + " < " +
+                                            std::to_string(bytes) + " bytes)");
     resume_bytes_ = bytes;
   }
 
