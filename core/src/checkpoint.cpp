@@ -533,6 +533,35 @@ class RawChecks {
     }
     return true;
   }
+  // A datatype (in its own message or inside an attribute's) of the kinds
+  // the writer writes: class and version, bit fields, size; fixed or
+  // floating point, or a variable-length string of 1-byte characters that
+  // stores its size on disk (length, heap address, index). HDF5 gives a
+  // variable-length type that size once the object is open, whatever the
+  // message stores: H5Aread copied it out of an attribute's values of the
+  // stored size (found by tests/fuzz/checkpoint_fuzzer, a
+  // heap-buffer-overflow in H5A__read). The element size in `element`.
+  std::string type_problem(std::uint64_t data, std::uint64_t size, std::uint64_t* element = nullptr) {
+    static const char* const kClasses[] = {"integer",     "floating-point",  "time",     "fixed-length string",
+                                           "bitfield",    "opaque",          "compound", "reference",
+                                           "enumeration", "variable-length", "array"};
+    std::uint64_t b0 = 0, b1 = 0, bytes = 0, base = 0, base_bytes = 0;
+    if (size < 8 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 4, 4, bytes))
+      return "has a damaged element type";
+    const std::uint64_t cls = b0 & 0x0f, version = b0 >> 4, on_disk = 4 + addr_ + 4;
+    const bool number = (cls == 0 && (bytes == 1 || bytes == 2 || bytes == 4 || bytes == 8)) ||
+                        (cls == 1 && (bytes == 4 || bytes == 8));
+    // (a variable-length string: the base type of 1-byte characters follows)
+    const bool text = cls == 9 && (b1 & 0x0f) == 1 && bytes == on_disk && size >= 20 && raw_.uint(data + 8, 1, base) &&
+                      base == 0x10 && raw_.uint(data + 12, 4, base_bytes) && base_bytes == 1;
+    if (version != 1 || !(number || text))
+      return "has an element type the writer never writes (" +
+             std::string(cls < std::size(kClasses) ? kClasses[cls] : "an unknown class") + ", " + bytes_text(bytes) +
+             ", version " + std::to_string(version) + ")";
+    if (element) *element = bytes;
+    return {};
+  }
+
   // The messages whose decoders in HDF5 1.10 trust a stored size or a name
   // (they copy that many bytes, or up to a NUL, out of the message), in the
   // forms the writer writes them.
@@ -540,24 +569,16 @@ class RawChecks {
     std::uint64_t b0 = 0, b1 = 0, b3 = 0, n = 0;
     if (size < 4 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 3, 1, b3))
       return type == 0x03 || type == 0x05 || type == 0x08 || type == 0x0C ? "has a damaged object header message" : "";
-    if (type == 0x03) {  // datatype: class and version, bit fields, size; fixed or floating point, or a string
-      static const char* const kClasses[] = {"integer",     "floating-point",  "time",     "fixed-length string",
-                                             "bitfield",    "opaque",          "compound", "reference",
-                                             "enumeration", "variable-length", "array"};
-      const std::uint64_t cls = b0 & 0x0f, version = b0 >> 4;
-      std::uint64_t bytes = 0, base = 0, base_bytes = 0;
-      raw_.uint(data + 4, 4, bytes);
-      const bool number = (cls == 0 && (bytes == 1 || bytes == 2 || bytes == 4 || bytes == 8)) ||
-                          (cls == 1 && (bytes == 4 || bytes == 8));
-      // (a variable-length string of 1-byte characters: the base type follows)
-      const bool text = cls == 9 && (b1 & 0x0f) == 1 && size >= 20 && raw_.uint(data + 8, 1, base) && base == 0x10 &&
-                        raw_.uint(data + 12, 4, base_bytes) && base_bytes == 1;
-      if (version != 1 || !(number || text))
-        return "has an element type the writer never writes (" +
-               std::string(cls < std::size(kClasses) ? kClasses[cls] : "an unknown class") + ", " + bytes_text(bytes) +
-               ", version " + std::to_string(version) + ")";
-    } else if (type == 0x05) {  // fill value, version 2: a size and that many bytes when defined
-      if (b0 != 2 || (b3 == 1 && (size < 8 || !raw_.uint(data + 4, 4, n) || n > size - 8)))
+    if (type == 0x03) {  // datatype
+      if (std::string p = type_problem(data, size); !p.empty()) return p;
+    } else if (type == 0x05) {
+      // fill value, version 2: a size and that many bytes when defined; the
+      // writer's is HDF5's default, defined with 0 bytes. (A defined value
+      // is converted to the dataset's type when its creation properties
+      // are read, and a variable-length string reads its size on disk out
+      // of the stored bytes: a heap-buffer-overflow in H5T__conv_vlen,
+      // found by hand after the attribute's above.)
+      if (b0 != 2 || (b3 == 1 && (size < 8 || !raw_.uint(data + 4, 4, n) || n != 0)))
         return "has a fill value the writer never writes";
     } else if (type == 0x08) {  // layout, version 3: compact (a size and the values), contiguous or chunked
       if (b0 != 3 || b1 > 2 || (b1 == 0 && (!raw_.uint(data + 2, 2, n) || n > size - 4)))
@@ -579,8 +600,10 @@ class RawChecks {
       const std::uint64_t type_at = data + head + padded(name), space_at = type_at + padded(type_bytes);
       const std::uint64_t left = size - head - padded(name) - padded(type_bytes) - padded(space_bytes);
       std::uint64_t element = 0, sv = 0, rank = 0, kind = 0, count = 1;
-      if (type_bytes < 8 || space_bytes < 4 || !raw_.uint(type_at + 4, 4, element) || !raw_.uint(space_at, 1, sv) ||
-          !raw_.uint(space_at + 1, 1, rank) || (sv != 1 && sv != 2) || rank > 32)
+      if (std::string p = type_problem(type_at, type_bytes, &element); !p.empty())
+        return p.replace(0, 3, "has an attribute of");  // ("has an element type ...")
+      if (space_bytes < 4 || !raw_.uint(space_at, 1, sv) || !raw_.uint(space_at + 1, 1, rank) || (sv != 1 && sv != 2) ||
+          rank > 32)
         return "has a damaged attribute (its type or shape)";
       if (sv == 2 && raw_.uint(space_at + 3, 1, kind) && kind == 2) count = 0;  // (a null dataspace)
       const std::uint64_t dims_at = space_at + (sv == 1 ? 8 : 4);

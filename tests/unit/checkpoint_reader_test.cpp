@@ -371,6 +371,22 @@ TEST(CheckpointReader, DamageHdf5WouldTripOverIsRefusedFirst) {
     set_field(b, layout + 2, 2, 0);  // of 0 bytes
   });
   EXPECT_NE(e.find("'particles/radius' stores 0 bytes for 5 values of 8 bytes (40 bytes)"), std::string::npos) << e;
+  // The format attribute's string type storing 10 bytes for its 16 on disk
+  // (HDF5 allocated the values by the 10 and H5Aread copied 16 out of them).
+  e = damaged(d, "attribute_size.h5", [](std::string& b, const fs::path& file) {
+    const std::size_t attribute = message(b, object_address(file, "/"), 0x0C);
+    ASSERT_TRUE(b.compare(attribute + 8, 6, "format") == 0 && b[attribute + 14] == 0);
+    set_field(b, attribute + 16 + 4, 4, 10);  // (version 1: the 7-byte name padded to 8, then the type)
+  });
+  EXPECT_NE(e.find("its root group has an attribute of an element type the writer never writes (variable-length, 10 "
+                   "bytes, version 1)"),
+            std::string::npos)
+      << e;
+  // A string dataset's fill value defined with 2 bytes (HDF5 converted it
+  // from the 16 of a string on disk when the creation properties were read):
+  // the fuzz seed with clock/rng's header rewritten by hand to make room.
+  e = refusal(fs::path(GRANFLOW_SOURCE_DIR) / "tests/fuzz/known-libhdf5/string-fill-value-smaller-than-on-disk.h5");
+  EXPECT_NE(e.find("'clock/rng' has a fill value the writer never writes"), std::string::npos) << e;
 }
 
 namespace {
