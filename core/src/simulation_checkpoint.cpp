@@ -435,6 +435,11 @@ void Simulation::restore(const fs::path& file) {
     for (const std::int64_t b : bits)
       if ((static_cast<std::uint64_t>(b) & ~all) != 0)
         throw core.error("a particle's wall contacts name walls this scene does not have");
+    // (none, before a wall contact loop ran, or one per particle: the loop
+    // would otherwise start the missing ones afresh, silently)
+    if (!bits.empty() && bits.size() != n)
+      throw core.error("the wall contact bits (" + std::to_string(bits.size()) + " values) do not fit " +
+                       std::to_string(n) + " particles");
     state_.wall_contacts.resize(bits.size());
     if (!bits.empty())  // (found by tests/fuzz/checkpoint_dataset_fuzzer: an empty array, null pointers)
       std::memcpy(state_.wall_contacts.data(), bits.data(), bits.size() * sizeof(std::int64_t));
@@ -469,6 +474,11 @@ void Simulation::restore(const fs::path& file) {
   }
   {
     const auto& xb = core.numbers("neighbors/positions_at_build");
+    // (none before the first build, or one per particle: the list would
+    // otherwise be rebuilt at the next step, silently)
+    if (!xb.empty() && xb.size() != 3 * n)
+      throw core.error("the neighbour list's build positions (" + std::to_string(xb.size()) + " values) do not fit " +
+                       std::to_string(n) + " particles");
     std::vector<Vec3> x(xb.size() / 3);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = Vec3(xb[3 * i], xb[3 * i + 1], xb[3 * i + 2]);
     auto first = core.indices("neighbors/first"), second = core.indices("neighbors/second");

@@ -420,6 +420,33 @@ std::string restart_error(const TempDir& d, const fs::path& checkpoint) {
   return r.err;
 }
 
+// Rewrites a numeric dataset of a checkpoint through `change` (its values
+// as T; a size change included), replacing it as replace() does.
+template <class T, class Edit>
+void edit(const fs::path& file, const char* key, hid_t file_type, hid_t mem_type, Edit change) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t ds = H5Dopen2(f, key, H5P_DEFAULT);
+  ASSERT_GE(ds, 0) << key;
+  hid_t space = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<T> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
+  if (!v.empty()) H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(ds);
+  H5Fclose(f);
+  change(v);
+  dims[0] = v.size() / (rank == 2 ? dims[1] : 1);
+  replace(file, key, [&](hid_t into) {
+    hid_t out_space = H5Screate_simple(rank, dims, nullptr);
+    hid_t out = H5Dcreate2(into, key, file_type, out_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (!v.empty()) H5Dwrite(out, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(out);
+    H5Sclose(out_space);
+  });
+}
+
 }  // namespace
 
 // Values of a component's own that no run writes (found by
@@ -549,38 +576,16 @@ TEST(CheckpointComponents, CountersARunCouldNotAddToAreRefused) {
                    "walls"),
             std::string::npos)
       << e;
+  // The gas velocities through the plates, one short (the solver started them all from rest).
+  fs::copy_file(good, file, fs::copy_options::overwrite_existing);
+  edit<double>(file, key_ending("/plate_velocity").c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+               [](auto& v) { v.pop_back(); });
+  e = restart_error(d, file);
+  EXPECT_NE(e.find("(compressible_gas): the gas velocities through the plates (3 values) do not fit this grid's 2 "
+                   "columns (two each)"),
+            std::string::npos)
+      << e;
 }
-
-namespace {
-
-// Rewrites a numeric dataset of a checkpoint through `change` (its values
-// as T; a size change included), replacing it as replace() does.
-template <class T, class Edit>
-void edit(const fs::path& file, const char* key, hid_t file_type, hid_t mem_type, Edit change) {
-  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  hid_t ds = H5Dopen2(f, key, H5P_DEFAULT);
-  ASSERT_GE(ds, 0) << key;
-  hid_t space = H5Dget_space(ds);
-  const int rank = H5Sget_simple_extent_ndims(space);
-  hsize_t dims[2] = {0, 1};
-  H5Sget_simple_extent_dims(space, dims, nullptr);
-  std::vector<T> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
-  if (!v.empty()) H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(space);
-  H5Dclose(ds);
-  H5Fclose(f);
-  change(v);
-  dims[0] = v.size() / (rank == 2 ? dims[1] : 1);
-  replace(file, key, [&](hid_t into) {
-    hid_t out_space = H5Screate_simple(rank, dims, nullptr);
-    hid_t out = H5Dcreate2(into, key, file_type, out_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (!v.empty()) H5Dwrite(out, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(out);
-    H5Sclose(out_space);
-  });
-}
-
-}  // namespace
 
 // What a restart puts back and the next steps index by, divide by or count
 // on (found by tests/fuzz/checkpoint_dataset_fuzzer): refused with the
@@ -624,6 +629,18 @@ TEST(RestartRefuses, CheckpointValuesTheStepsCannotTake) {
     edit<double>(file, "neighbors/half_skins", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, [](auto& v) { v[0] = 1e300; });
   });
   EXPECT_NE(e.find("a neighbour half-skin lies outside [skin/2, 8 skin]"), std::string::npos) << e;
+  // Per-particle arrays one short (the steps resized them and went on).
+  e = refused([&] {
+    edit<std::int64_t>(file, "walls/contacts", H5T_STD_I64LE, H5T_NATIVE_INT64, [](auto& v) { v.pop_back(); });
+  });
+  EXPECT_NE(e.find("damaged.h5: the wall contact bits (4 values) do not fit 5 particles"), std::string::npos) << e;
+  e = refused([&] {
+    edit<double>(file, "neighbors/positions_at_build", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                 [](auto& v) { v.resize(v.size() - 3); });
+  });
+  EXPECT_NE(e.find("damaged.h5: the neighbour list's build positions (12 values) do not fit 5 particles"),
+            std::string::npos)
+      << e;
 }
 
 // The inputs with which the byte-level fuzzer made libhdf5 itself misbehave

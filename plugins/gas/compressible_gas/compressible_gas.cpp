@@ -192,6 +192,12 @@ class CompressibleGas final : public Component {
     mass_initialised_ = r.flag("mass_initialised");
     steps_ = r.count("gas_steps");
     outward_ = r.numbers("plate_velocity");
+    // (none before the first gas step, or two per column; plates() would
+    // otherwise start them from rest, silently)
+    const std::size_t columns = static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]);
+    if (!outward_.empty() && outward_.size() != 2 * columns)
+      throw r.error("the gas velocities through the plates (" + std::to_string(outward_.size()) +
+                    " values) do not fit this grid's " + std::to_string(columns) + " columns (two each)");
     mass_through_plates_ = r.number("mass_through_plates");
   }
 
