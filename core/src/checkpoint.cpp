@@ -580,8 +580,13 @@ class RawChecks {
       // found by hand after the attribute's above.)
       if (b0 != 2 || (b3 == 1 && (size < 8 || !raw_.uint(data + 4, 4, n) || n != 0)))
         return "has a fill value the writer never writes";
-    } else if (type == 0x08) {  // layout, version 3: compact (a size and the values), contiguous or chunked
-      if (b0 != 3 || b1 > 2 || (b1 == 0 && (!raw_.uint(data + 2, 2, n) || n > size - 4)))
+    } else if (type == 0x08) {  // layout, version 3: compact (a size and the values) or contiguous
+      // (HDF5 divides by a chunk's sizes as it opens a chunked dataset: 0
+      // dimensions made it divide by zero in H5D__chunk_set_info, SIGFPE,
+      // found by hand after the attribute's; read_one says the same of one
+      // that reads)
+      if (b0 == 3 && b1 == 2) return "is stored in chunks; checkpoints are written contiguous and uncompressed";
+      if (b0 != 3 || b1 > 1 || (b1 == 0 && (!raw_.uint(data + 2, 2, n) || n > size - 4)))
         return "has a storage layout the writer never writes";
     } else if (type == 0x0C) {
       // attribute: version, the sizes of its name, datatype and dataspace,

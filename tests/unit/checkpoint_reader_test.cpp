@@ -371,6 +371,15 @@ TEST(CheckpointReader, DamageHdf5WouldTripOverIsRefusedFirst) {
     set_field(b, layout + 2, 2, 0);  // of 0 bytes
   });
   EXPECT_NE(e.find("'particles/radius' stores 0 bytes for 5 values of 8 bytes (40 bytes)"), std::string::npos) << e;
+  // A layout turned chunked, of 0 dimensions (HDF5 divided by them as it opened the dataset: SIGFPE).
+  e = damaged(d, "chunked.h5", [](std::string& b, const fs::path& file) {
+    const std::size_t layout = message(b, object_address(file, "particles/radius"), 0x08);
+    b[layout + 1] = 2;  // chunked
+    b[layout + 2] = 0;  // of 0 dimensions
+  });
+  EXPECT_NE(e.find("'particles/radius' is stored in chunks; checkpoints are written contiguous and uncompressed"),
+            std::string::npos)
+      << e;
   // The format attribute's string type storing 10 bytes for its 16 on disk
   // (HDF5 allocated the values by the 10 and H5Aread copied 16 out of them).
   e = damaged(d, "attribute_size.h5", [](std::string& b, const fs::path& file) {
