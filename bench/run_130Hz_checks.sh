@@ -18,6 +18,7 @@
 #   seed        the same scene from another random mixed bed (seed 2009 for
 #               2008): the control, how far the layers of two runs differ
 #               when only the chance of the initial bed does
+#   seed_2010   a third random bed (seed 2010): the control's second sample
 # Each is a `granflow sweep` of one point (linked keys), so running the script
 # again continues an unfinished check from its checkpoint and keeps the
 # finished ones; CHECKS picks some. One check at a time, on all cores
@@ -27,7 +28,7 @@
 # 1.2x the work an hour of one at a time on two threads (which give 1.68x
 # one, docs/performance.md). Cost at
 # 1.8e7 particle-steps/s on 2 threads (docs/validation.md row 9): about
-# 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 12 in all.
+# 1.2 hours a check, 2.3 for time_step and 3.7 for stiffness; about 13 in all.
 # Results: $OUT/<check>/sweep.csv (outcome, mixing index, time to form), and
 # for the layers: python3 tools/layers.py $OUT/<check>/<point> --from 8 --to 10
 # A finished check's small files (sweep --keep) also go to
@@ -40,7 +41,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$root/runs/checks_130Hz}
 keep=${KEEP:-$root/docs/validation/results/checks_130Hz}
-checks=${CHECKS:-grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness}
+checks=${CHECKS:-grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness seed_2010}
 targs=()
 if [ -n "${THREADS:-}" ]; then targs=(--threads "$THREADS"); fi
 gf="${GRANFLOW_BUILD_DIR:-$root/build}/bin/granflow"
@@ -62,7 +63,8 @@ vary_for() {
     di_felice) echo "components.drag.type=di_felice" ;;
     box_tall) echo "components.box.hi,components.gas.hi,components.gas.cells=[4.125 mm, 0.65 mm, 59.4 mm]:[4.125 mm, 0.65 mm, 60.72 mm]:[12, 1, 188]" ;;
     seed) echo "simulation.seed=2009" ;;
-    *) echo "bench/run_130Hz_checks.sh: no check '$1' (grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness)" >&2
+    seed_2010) echo "simulation.seed=2010" ;;
+    *) echo "bench/run_130Hz_checks.sh: no check '$1' (grid_coarse box_tall beetstra di_felice seed time_step grid_fine stiffness seed_2010)" >&2
        return 1 ;;
   esac
 }
