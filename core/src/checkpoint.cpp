@@ -540,14 +540,16 @@ class RawChecks {
   // variable-length type that size once the object is open, whatever the
   // message stores: H5Aread copied it out of an attribute's values of the
   // stored size (found by tests/fuzz/checkpoint_fuzzer, a
-  // heap-buffer-overflow in H5A__read). The element size in `element`.
+  // heap-buffer-overflow in H5A__read). What is wrong, as "a damaged
+  // element type" or "an element type the writer never writes (...)", or
+  // empty; the element size in `element`.
   std::string type_problem(std::uint64_t data, std::uint64_t size, std::uint64_t* element = nullptr) {
     static const char* const kClasses[] = {"integer",     "floating-point",  "time",     "fixed-length string",
                                            "bitfield",    "opaque",          "compound", "reference",
                                            "enumeration", "variable-length", "array"};
     std::uint64_t b0 = 0, b1 = 0, bytes = 0, base = 0, base_bytes = 0;
     if (size < 8 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 4, 4, bytes))
-      return "has a damaged element type";
+      return "a damaged element type";
     const std::uint64_t cls = b0 & 0x0f, version = b0 >> 4, on_disk = 4 + addr_ + 4;
     const bool number = (cls == 0 && (bytes == 1 || bytes == 2 || bytes == 4 || bytes == 8)) ||
                         (cls == 1 && (bytes == 4 || bytes == 8));
@@ -555,7 +557,7 @@ class RawChecks {
     const bool text = cls == 9 && (b1 & 0x0f) == 1 && bytes == on_disk && size >= 20 && raw_.uint(data + 8, 1, base) &&
                       base == 0x10 && raw_.uint(data + 12, 4, base_bytes) && base_bytes == 1;
     if (version != 1 || !(number || text))
-      return "has an element type the writer never writes (" +
+      return "an element type the writer never writes (" +
              std::string(cls < std::size(kClasses) ? kClasses[cls] : "an unknown class") + ", " + bytes_text(bytes) +
              ", version " + std::to_string(version) + ")";
     if (element) *element = bytes;
@@ -570,7 +572,7 @@ class RawChecks {
     if (size < 4 || !raw_.uint(data, 1, b0) || !raw_.uint(data + 1, 1, b1) || !raw_.uint(data + 3, 1, b3))
       return type == 0x03 || type == 0x05 || type == 0x08 || type == 0x0C ? "has a damaged object header message" : "";
     if (type == 0x03) {  // datatype
-      if (std::string p = type_problem(data, size); !p.empty()) return p;
+      if (std::string p = type_problem(data, size); !p.empty()) return "has " + p;
     } else if (type == 0x05) {
       // fill value, version 2: a size and that many bytes when defined; the
       // writer's is HDF5's default, defined with 0 bytes. (A defined value
@@ -605,8 +607,7 @@ class RawChecks {
       const std::uint64_t type_at = data + head + padded(name), space_at = type_at + padded(type_bytes);
       const std::uint64_t left = size - head - padded(name) - padded(type_bytes) - padded(space_bytes);
       std::uint64_t element = 0, sv = 0, rank = 0, kind = 0, count = 1;
-      if (std::string p = type_problem(type_at, type_bytes, &element); !p.empty())
-        return p.replace(0, 3, "has an attribute of");  // ("has an element type ...")
+      if (std::string p = type_problem(type_at, type_bytes, &element); !p.empty()) return "has an attribute of " + p;
       if (space_bytes < 4 || !raw_.uint(space_at, 1, sv) || !raw_.uint(space_at + 1, 1, rank) || (sv != 1 && sv != 2) ||
           rank > 32)
         return "has a damaged attribute (its type or shape)";

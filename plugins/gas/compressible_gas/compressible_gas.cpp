@@ -194,10 +194,9 @@ class CompressibleGas final : public Component {
     outward_ = r.numbers("plate_velocity");
     // (none before the first gas step, or two per column; plates() would
     // otherwise start them from rest, silently)
-    const std::size_t columns = static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]);
-    if (!outward_.empty() && outward_.size() != 2 * columns)
+    if (!outward_.empty() && outward_.size() != 2 * columns())
       throw r.error("the gas velocities through the plates (" + std::to_string(outward_.size()) +
-                    " values) do not fit this grid's " + std::to_string(columns) + " columns (two each)");
+                    " values) do not fit this grid's " + std::to_string(columns()) + " columns (two each)");
     mass_through_plates_ = r.number("mass_through_plates");
   }
 
@@ -217,6 +216,10 @@ class CompressibleGas final : public Component {
 
  private:
   std::size_t cells() const { return spec_.cell_count(); }
+  // Columns of cells along z (x by y): a porous plate has one face per column.
+  std::size_t columns() const {
+    return static_cast<std::size_t>(spec_.cells[0]) * static_cast<std::size_t>(spec_.cells[1]);
+  }
 
   // Faces of direction d: cell counts with one more along d; face (i, j, k)
   // lies between cell (i, j, k) - e_d and cell (i, j, k).
@@ -733,8 +736,8 @@ class CompressibleGas final : public Component {
               const double* M, const Vec3& grav) {
     plates_.clear();
     const int nx = spec_.cells[0], ny = spec_.cells[1], nz = spec_.cells[2];
-    const std::size_t columns = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-    if (outward_.size() != 2 * columns) outward_.assign(2 * columns, 0.0);
+    const std::size_t per_plate = columns();
+    if (outward_.size() != 2 * per_plate) outward_.assign(2 * per_plate, 0.0);
     for (const GasBoundary& gb : st.gas.boundaries) {
       const bool lid = gb.wall == "z_hi";
       const Wall* plate = wall(st, gb.wall.c_str());
@@ -748,11 +751,11 @@ class CompressibleGas final : public Component {
           const std::size_t c = spec_.index(i, j, k);
           b.unknown = unknown_[c];
           b.face = static_cast<std::size_t>(face_index(2, i, j, lid ? k + 1 : k));
-          b.slot = (lid ? columns : 0) + static_cast<std::size_t>(i + nx * j);
+          b.slot = (lid ? per_plate : 0) + static_cast<std::size_t>(i + nx * j);
           b.sign = lid ? 1 : -1;
           b.area = spec_.spacing.x() * spec_.spacing.y();
           const std::size_t U = b.unknown;
-          const int kU = static_cast<int>(U / columns);
+          const int kU = static_cast<int>(U / per_plate);
           const double z_plate = plate->point.z();
           const double far = spec_.origin.z() + (lid ? kU : kU + 1) * spec_.spacing.z();  // the union's far side
           b.h = std::max(0.5 * std::fabs(far - z_plate), 1e-3 * spec_.spacing.z());
